@@ -13,7 +13,8 @@ from railride.control.servo import ServoSpec, TiltServo
 from railride.control.tilt import Gains, TiltController, TiltSettings, group_delay
 from railride.model.assembly import GRAVITY, assemble
 from railride.model.description import Body, BodyPoint, InputPoint, ModelDescription, SpringDamper
-from railride.scenario.curving import load_scenario, run
+from railride.engine import Simulation, discretize, state_space
+from railride.scenario.curving import gains, load_scenario, outputs_for, run, tilt_system, track_inputs
 
 LINE = """format = "railride-line/1"
 [line]
@@ -92,6 +93,41 @@ def test_compensation_zero_equals_nontilting(tmp_path):
     assert np.max(np.abs(a - b)) < 1e-9
 
 
+@pytest.mark.parametrize("strategy,tolerance", [("precedence", 1e-9), ("nulling", 1e-5)])
+def test_compiled_tilt_loop_equals_stepping_the_whole_plant(tmp_path, strategy, tolerance):
+    """The run (track-driven response + compiled loop on the command-driven part) against
+    the plain loop: `TiltSystem.step` and `Simulation.step` on the full plant, no
+    superposition, nothing compiled. No deadband: a command at the threshold would flip
+    on a difference of rounding. The nulling loop feeds its own result back through an
+    integrator and the rate-limited servo: the rounding differences of superposition
+    (1e-13 at first) grow along the run, to 2e-6 of the peak at its end."""
+    sc, source = load_scenario(scenario(tmp_path, extra=f'[tilt]\nstrategy = "{strategy}"\ndeadband_deg = 0.0\n'))
+    result = run(sc, source)
+    model, v, params = result.model, result.speed, result.vehicle.parameters
+    outputs = outputs_for(model)
+    system = state_space(model, outputs, forces=False)
+    u = track_inputs(model, system, result.line, None, result.s_car, v)
+    names = [o.name for o in outputs]
+    ctl = tilt_system(sc, strategy, params, gains(model, outputs), params.geometry.bogie_half_spacing)
+    sim = Simulation(discretize(system, sc.dt))
+    sim.reset(sim.model.equilibrium(u[:, 0]), u0=u[:, 0])
+    cols = [system.inputs.index(c) for c in ctl.commands]
+    ctl.reset()
+    y_prev, ys = np.zeros(len(names)), []
+    for k in range(u.shape[1]):
+        measured = np.array([v if n == "speed" else y_prev[names.index(n)] for n in ctl.measurements])
+        uk = u[:, k].copy()
+        uk[cols] = ctl.step(measured, sc.dt)
+        y_prev = sim.step(uk)
+        ys.append(y_prev)
+    y = np.array(ys).T
+    assert ctl.servo.hits == result.runs[0].hits
+    for name in ("floor_ay", "car_roll", "bolster_torque_1"):
+        reference, got = y[names.index(name)], result.runs[0].outputs[name]
+        assert np.max(np.abs(got - reference)) <= tolerance * np.max(np.abs(reference)), name
+    assert np.max(np.abs(result.runs[0].outputs["car_roll"])) > 0.01  # it did tilt
+
+
 def test_precedence_delays_by_distance_over_speed():
     """A ramp at the sensor comes out C-scaled and delayed by d/v: the precedence delay
     d/v − τ_f plus the filter's own ramp lag τ_f."""
@@ -105,6 +141,18 @@ def test_precedence_delays_by_distance_over_speed():
     expected = -0.65 * 0.1 * (t[late] - d / v) / GRAVITY
     assert d / v > group_delay(0.5)
     assert np.max(np.abs(out[late] - expected)) < 2e-3 * np.max(np.abs(expected))
+
+
+def test_new_settings_take_effect_at_the_next_step():
+    """The TCU changes the compensation ratio at run time: the preview command scales with
+    (s_r + C) at once."""
+    gains = Gains(1.25, GRAVITY, 1.0)
+    ctrl = TiltController(TiltSettings("preview", 0.6, 0.5, 2.0, 0.0, 0.0), gains, 0.001)
+    before = ctrl.step(np.array([1.0]), 0.001)[0]
+    ctrl.settings = TiltSettings("preview", 0.3, 0.5, 2.0, 0.0, 0.0)
+    after = ctrl.step(np.array([1.0]), 0.001)[0]
+    assert before == pytest.approx(-(0.25 + 0.6) / GRAVITY, rel=1e-12)
+    assert after == pytest.approx(-(0.25 + 0.3) / GRAVITY, rel=1e-12)
 
 
 def test_p_ct_on_synthetic_transition_against_hand_calculation():

@@ -33,7 +33,8 @@ class Controller(Protocol):
 
 
 def run_closed_loop(sim: Simulation, controller: Controller, u_track: np.ndarray,
-                    measured: np.ndarray, commanded: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                    measured: np.ndarray, commanded: np.ndarray,
+                    compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Drive ``sim`` over a record with ``controller`` in the loop, from rest on the rails
     where the record starts.
 
@@ -41,14 +42,24 @@ def run_closed_loop(sim: Simulation, controller: Controller, u_track: np.ndarray
     controller's commands go; ``measured``: indices of the plant outputs the controller
     reads; ``commanded``: indices of the plant inputs it sets. Returns the outputs
     (n_outputs, n_t) and the commands (n_commands, n_t).
+
+    A controller with ``run_compiled(discrete, u, measured, commanded, ξ0)`` (e.g.
+    `railride.control.suspension.ActiveSuspension`) may run the whole record in one
+    compiled loop with the same arithmetic; ``compiled=False`` always steps it here.
     """
     n_t = u_track.shape[1]
+    u = np.array(u_track, dtype=float)
+    x0 = sim.model.equilibrium(u[:, 0])  # at rest on the rails
+    fast = getattr(controller, "run_compiled", None) if compiled else None
+    outputs = fast(sim.model, u, measured, commanded, sim.model.shifted(x0, u[:, 0])) \
+        if fast else None
+    if outputs is not None:
+        return outputs, u[commanded]
+    sim.reset(x0, u0=u[:, 0])
     controller.reset()
     y_prev = np.zeros(sim.model.C.shape[0])
     outputs = np.empty((sim.model.C.shape[0], n_t))
     commands = np.empty((len(commanded), n_t))
-    u = np.array(u_track, dtype=float)
-    sim.reset(sim.model.equilibrium(u[:, 0]), u0=u[:, 0])  # at rest on the rails
     for k in range(n_t):
         command = controller.step(y_prev[measured], sim.model.dt)
         u[commanded, k] = command

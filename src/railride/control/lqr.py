@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm, solve_discrete_are
 
+from railride.control.affine_loop import AffineLaw
 from railride.control.linear import LinearForm
 
 
@@ -94,3 +95,9 @@ class LQR:
         """c = u[k−1]: c' = u = −KΓ c − KΦ m."""
         KG, KP = self.design.K @ self.Gamma, self.design.K @ self.Phi
         return LinearForm(-KG, -KP, -KG, -KP)
+
+    def affine(self, dt: float) -> AffineLaw:
+        """The law for the compiled loop: c = the clipped previous command."""
+        p, m = self.design.K.shape[0], len(self.measurements)
+        return AffineLaw(self.linear(dt), np.eye(p), np.zeros((p, m)), self.limit,
+                         returns_limited=False)

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from railride.control.affine_loop import AffineLaw
 from railride.control.linear import LinearForm
 
 
@@ -79,3 +80,14 @@ class PID:
         Cc = np.array([[1.0, a, -b]])
         Dc = -np.array([[self.kp + b]])
         return LinearForm.per_channel(Ac, Bc, Cc, Dc, len(self.commands))
+
+    def affine(self, dt: float) -> AffineLaw | None:
+        """The law for the compiled loop: the linear form, back-calculation into the
+        integral, the previous error started at the first error; None with a setpoint."""
+        if self.setpoint:
+            return None
+        track = dt / self.tracking_time if 0 < self.tracking_time < math.inf else 0.0
+        n = len(self.commands)
+        Ec = np.kron(np.eye(n), np.array([[track], [0.0], [0.0]]))
+        P0 = np.kron(np.eye(n), np.array([[0.0], [0.0], [-1.0]]))  # e[−1] = e[0] = −m[0]
+        return AffineLaw(self.linear(dt), Ec, P0, self.limit, returns_limited=True)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.linalg import expm
 
@@ -34,7 +35,8 @@ class ServoSpec:
 
 
 class TiltServo:
-    """``n`` identical bolster servos stepped together."""
+    """``n`` identical bolster servos stepped together. ``angle``, ``rate`` (arrays of n)
+    hold the state; the arithmetic is `servo_step`, which compiled loops call directly."""
 
     def __init__(self, spec: ServoSpec, n: int, dt: float):
         self.spec, self.n, self.dt = spec, n, dt
@@ -42,42 +44,59 @@ class TiltServo:
         F = np.zeros((3, 3))
         F[0, 1], F[1, 0], F[1, 1], F[1, 2] = 1.0, -w * w, -2 * z * w, w * w
         E = expm(F * dt)
-        self._m = [float(v) for v in (E[0, 0], E[0, 1], E[0, 2], E[1, 0], E[1, 1], E[1, 2])]
+        # a00, a01, b0, a10, a11, b1 of the exact step, then the limits
+        self.params = np.array([E[0, 0], E[0, 1], E[0, 2], E[1, 0], E[1, 1], E[1, 2],
+                                spec.max_angle, spec.max_rate * dt, spec.max_torque])
         self.reset()
 
     def reset(self) -> None:
         """Bolsters level and at rest; limit counters cleared."""
-        self.angle = [0.0] * self.n
-        self.rate = [0.0] * self.n
-        self.reference = [0.0] * self.n
-        self.hits = {"angle": 0, "rate": 0, "torque": 0}
+        self.state = np.zeros((3, self.n))  # angle, rate, rate-limited reference
+        self.counts = np.zeros(3, dtype=np.int64)  # steps with the angle, rate, torque limit
 
-    def step(self, command: float, torques) -> tuple[list[float], list[float]]:
+    @property
+    def angle(self) -> np.ndarray:
+        return self.state[0]
+
+    @property
+    def rate(self) -> np.ndarray:
+        return self.state[1]
+
+    @property
+    def hits(self) -> dict[str, int]:
+        return dict(zip(("angle", "rate", "torque"), (int(c) for c in self.counts)))
+
+    def step(self, command: float, torques) -> tuple[np.ndarray, np.ndarray]:
         """Advance one step with ``command`` (rad) and the latest bolster loads (N·m)."""
-        s = self.spec
-        target = command
-        if abs(target) > s.max_angle:
-            target = math.copysign(s.max_angle, target)
-            self.hits["angle"] += 1
-        a00, a01, b0, a10, a11, b1 = self._m
-        step = s.max_rate * self.dt
-        rate_hit = torque_hit = False
-        for j in range(self.n):
-            r = self.reference[j]
-            if abs(target - r) > step:
-                r += math.copysign(step, target - r)
-                rate_hit = True
-            else:
-                r = target
-            self.reference[j] = r
-            th, om = self.angle[j], self.rate[j]
-            th_new = a00 * th + a01 * om + b0 * r
-            om_new = a10 * th + a11 * om + b1 * r
-            load = torques[j]
-            if abs(load) >= s.max_torque and (th_new - th) * load < 0.0:
-                th_new, om_new = th, 0.0
-                torque_hit = True
-            self.angle[j], self.rate[j] = th_new, om_new
-        self.hits["rate"] += rate_hit
-        self.hits["torque"] += torque_hit
+        servo_step(self.params, self.state, self.counts, float(command),
+                   np.asarray(torques, dtype=float))
         return self.angle, self.rate
+
+
+@numba.njit(cache=True)
+def servo_step(params, state, counts, command, torques):
+    """One step of every servo in ``state`` (3, n) in place; ``counts`` += limit hits."""
+    a00, a01, b0, a10, a11, b1, max_angle, max_step, max_torque = params
+    target = command
+    if abs(target) > max_angle:
+        target = math.copysign(max_angle, target)
+        counts[0] += 1
+    rate_hit = torque_hit = False
+    for j in range(state.shape[1]):
+        r = state[2, j]
+        if abs(target - r) > max_step:
+            r += math.copysign(max_step, target - r)
+            rate_hit = True
+        else:
+            r = target
+        state[2, j] = r
+        th, om = state[0, j], state[1, j]
+        th_new = a00 * th + a01 * om + b0 * r
+        om_new = a10 * th + a11 * om + b1 * r
+        load = torques[j]
+        if abs(load) >= max_torque and (th_new - th) * load < 0.0:
+            th_new, om_new = th, 0.0
+            torque_hit = True
+        state[0, j], state[1, j] = th_new, om_new
+    counts[1] += rate_hit
+    counts[2] += torque_hit

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from railride.control.affine_loop import AffineLaw
 from railride.control.linear import LinearForm
 
 
@@ -52,3 +53,11 @@ class Skyhook:
         if self.passive_limit:
             return None
         return LinearForm.static(-self.c_sky * np.eye(len(self.commands)))
+
+    def affine(self, dt: float) -> AffineLaw | None:
+        """The law for the compiled loop; None with the passive limit (not linear)."""
+        form = self.linear(dt)
+        if form is None:
+            return None
+        p = len(self.commands)
+        return AffineLaw(form, np.zeros((0, p)), np.zeros((0, p)), np.inf, returns_limited=False)

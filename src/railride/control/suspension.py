@@ -3,6 +3,9 @@ actuator limits (`railride.control.actuator`), recording when the limits acted.
 
 Sensor noise is white and Gaussian, one standard deviation per kind of signal (SI units of
 the signal), drawn from a generator seeded at every ``reset``, so runs repeat exactly.
+
+A controller with an affine law (PID, LQR, linear skyhook: ``affine(dt)``) runs the whole
+record in one compiled loop (`run_compiled`); any other goes step by step.
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from railride.control.actuator import Actuators
+from railride.control.affine_loop import run_affine
 from railride.control.linear import LinearForm
 from railride.control.plant import Plant
 
@@ -47,6 +51,24 @@ class ActiveSuspension:
         self.saturated.append(saturated)
         self.stroke_cut.append(cut)
         return applied
+
+    def run_compiled(self, discrete, u: np.ndarray, measured: np.ndarray,
+                     commanded: np.ndarray, xi0: np.ndarray) -> np.ndarray | None:
+        """The whole record in the compiled loop (`railride.control.affine_loop`), the
+        same arithmetic as ``step`` (noise drawn in the same order), if the inner
+        controller has an affine law; else None. ``u`` gets the applied commands."""
+        law = getattr(self.inner, "affine", lambda dt: None)(discrete.dt)
+        if law is None:
+            return None
+        self.reset()
+        n_t = u.shape[1]
+        noise = (self._std * self._rng.standard_normal((n_t, self._std.size)) if self._std.any()
+                 else np.zeros((n_t, self._std.size)))
+        y, demanded, saturated, cut = run_affine(
+            discrete, law, u, measured, commanded, xi0, noise, self.actuators.stroke_limit,
+            self.actuators.force_limit)
+        self.demanded, self.saturated, self.stroke_cut = demanded, saturated, cut
+        return y
 
     def linear(self, dt: float) -> LinearForm | None:
         """The inner controller's linear form reading the plant's rows, if it has one."""

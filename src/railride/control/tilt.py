@@ -27,10 +27,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.signal import butter
 
-from railride.control.servo import TiltServo
+from railride.control.servo import TiltServo, servo_step
 from railride.model.assembly import GRAVITY
 
 STRATEGIES = ("nulling", "precedence", "preview")
@@ -62,81 +63,97 @@ class TiltSettings:
     deadband: float = math.radians(0.2)
 
 
-class _LowPass:
-    """Second-order Butterworth low-pass (bilinear), one sample at a time."""
-
-    def __init__(self, corner_hz: float, dt: float):
-        b, a = butter(2, corner_hz, fs=1.0 / dt)
-        self.b, self.a = [float(v) for v in b], [float(v) for v in a]
-        self.reset()
-
-    def reset(self) -> None:
-        self.z1 = self.z2 = 0.0
-
-    def __call__(self, x: float) -> float:
-        y = self.b[0] * x + self.z1
-        self.z1 = self.b[1] * x - self.a[1] * y + self.z2
-        self.z2 = self.b[2] * x - self.a[2] * y
-        return y
-
-
 def group_delay(corner_hz: float) -> float:
     """DC group delay (s) of the second-order Butterworth low-pass: √2/ω_c."""
     return math.sqrt(2.0) / (2 * math.pi * corner_hz)
 
 
 class TiltController:
-    """One strategy; ``step`` returns the bolster tilt command (rad)."""
+    """One strategy; ``step`` returns the bolster tilt command (rad). The arithmetic is
+    `tilt_step` on the arrays ``params``, ``state``, ``buffer``, which compiled loops
+    call directly."""
 
     commands = ("tilt_command",)
 
     def __init__(self, settings: TiltSettings, gains: Gains, dt: float):
-        self.settings, self.gains, self.dt = settings, gains, dt
-        self.measurements = MEASUREMENTS[settings.strategy]
-        self._filters = [_LowPass(settings.filter_hz, dt) for _ in self.measurements]
-        # precedence delay line: long enough for the distance at 1 m/s
-        self._size = int(settings.precedence_m / (MIN_SPEED * dt)) + 2
+        self.gains, self.dt, self.buffer = gains, dt, np.zeros(0)
+        self.settings = settings
         self.reset()
 
-    def reset(self) -> None:
-        for f in self._filters:
-            f.reset()
-        self._integral = 0.0
-        self._buffer = [0.0] * self._size
-        self._k = 0
+    @property
+    def settings(self) -> TiltSettings:
+        return self._settings
 
-    def _scale(self) -> float:
-        """Bolster angle per unit â_t for the target (1 − C)·â_t."""
-        c = self.settings.compensation
-        return -(self.gains.floor - 1.0 + c) / self.gains.tilt if c > 0 else 0.0
+    @settings.setter
+    def settings(self, settings: TiltSettings) -> None:
+        """New settings take effect at the next step; the filters keep their state."""
+        self._settings, g, dt = settings, self.gains, self.dt
+        self.measurements = MEASUREMENTS[settings.strategy]
+        b, a = butter(2, settings.filter_hz, fs=1.0 / dt)  # second-order Butterworth, bilinear
+        c = settings.compensation
+        scale = -(g.floor - 1.0 + c) / g.tilt if c > 0 else 0.0  # angle per unit â_t
+        self.params = np.array([
+            STRATEGIES.index(settings.strategy), c, settings.loop_rate, g.tilt, g.sensor,
+            settings.precedence_m, group_delay(settings.filter_hz), settings.deadband, scale,
+            b[0], b[1], b[2], a[1], a[2], dt])
+        # precedence delay line: long enough for the distance at 1 m/s
+        size = int(settings.precedence_m / (MIN_SPEED * dt)) + 2
+        if self.buffer.size != size:
+            self.buffer = np.zeros(size)
+
+    def reset(self) -> None:
+        self.state = np.zeros(6)  # two filters (z1, z2), the nulling integral, the step count
+        self.buffer[:] = 0.0
 
     def step(self, measured, dt: float) -> np.ndarray:
-        s = self.settings
-        if s.compensation == 0:
-            return np.zeros(1)
-        if s.strategy == "nulling":
-            a_floor, roll = self._filters[0](measured[0]), self._filters[1](measured[1])
-            target = (1.0 - s.compensation) * (a_floor - GRAVITY * roll)
-            self._integral -= s.loop_rate * dt * (a_floor - target) / self.gains.tilt
-            command = self._integral
-        elif s.strategy == "precedence":
-            self._k += 1
-            self._buffer[self._k % self._size] = self._filters[0](measured[0] / self.gains.sensor)
-            lag = s.precedence_m / max(measured[1], MIN_SPEED) - group_delay(s.filter_hz)
-            back = min(int(round(max(lag, 0.0) / dt)), self._k, self._size - 1)
-            command = self._scale() * self._buffer[(self._k - back) % self._size]
-        else:
-            command = self._scale() * measured[0]
-        if abs(command) < s.deadband:
-            command = 0.0
-        return np.array([command])
+        if dt != self.dt:
+            raise ValueError(f"built for dt = {self.dt} s, stepped with {dt} s")
+        m = np.zeros(2)
+        m[:len(self.measurements)] = measured[:len(self.measurements)]
+        return np.array([tilt_step(self.params, self.state, self.buffer, m)])
+
+
+@numba.njit(cache=True)
+def _low_pass(params, state, j, x):
+    """Filter j's biquad (transposed direct form II) on sample x; state updated in place."""
+    b0, b1, b2, a1, a2 = params[9], params[10], params[11], params[12], params[13]
+    y = b0 * x + state[2 * j]
+    state[2 * j] = b1 * x - a1 * y + state[2 * j + 1]
+    state[2 * j + 1] = b2 * x - a2 * y
+    return y
+
+
+@numba.njit(cache=True)
+def tilt_step(params, state, buffer, measured):
+    """The command (rad) for this step; ``measured`` the strategy's signals (module doc)."""
+    strategy, c, loop_rate, g_tilt, g_sensor, distance, tau_f, deadband, scale = params[:9]
+    dt = params[14]
+    if c == 0.0:
+        return 0.0
+    if strategy == 0:  # nulling
+        a_floor, roll = _low_pass(params, state, 0, measured[0]), _low_pass(params, state, 1, measured[1])
+        target = (1.0 - c) * (a_floor - GRAVITY * roll)
+        state[4] -= loop_rate * dt * (a_floor - target) / g_tilt
+        command = state[4]
+    elif strategy == 1:  # precedence
+        state[5] += 1.0
+        k, size = int(state[5]), buffer.size
+        buffer[k % size] = _low_pass(params, state, 0, measured[0] / g_sensor)
+        lag = distance / max(measured[1], MIN_SPEED) - tau_f
+        back = min(int(round(max(lag, 0.0) / dt)), k, size - 1)
+        command = scale * buffer[(k - back) % size]
+    else:  # preview
+        command = scale * measured[0]
+    if abs(command) < deadband:
+        command = 0.0
+    return command
 
 
 class TiltSystem:
     """Tilt controller + bolster servos as one `Controller`: reads the controller's
     measurements and the bolster loads, sets the bolster angles and rates."""
 
-    def __init__(self, controller, servo: TiltServo):
+    def __init__(self, controller: TiltController, servo: TiltServo):
         self.controller, self.servo = controller, servo
         n = servo.n
         self.measurements = tuple(controller.measurements) + tuple(
@@ -150,7 +167,71 @@ class TiltSystem:
         self.servo.reset()
 
     def step(self, measured, dt: float) -> np.ndarray:
-        out = [v for pair in zip(self.servo.angle, self.servo.rate) for v in pair]
+        out = np.column_stack([self.servo.angle, self.servo.rate]).ravel()
         command = float(self.controller.step(measured[: self._n_ctrl], dt)[0])
         self.servo.step(command, measured[self._n_ctrl:])
-        return np.array(out)
+        return out
+
+    def run_superposed(self, discrete, y_exo: np.ndarray, rows, commanded: np.ndarray):
+        """The closed loop on a linear plant by superposition, compiled (`superposed_loop`).
+
+        The measurements are the track-driven records ``y_exo`` (n_measured, n_t) plus
+        the response to the commands (plant output ``rows[i]``, or None for a signal
+        outside the plant); step k reads the measurements of step k − 1, as
+        `railride.control.run_closed_loop` does. Returns the commands (n_commands, n_t)
+        and the command-driven part of every plant output (n_outputs, n_t)."""
+        self.reset()
+        live = np.array([r is not None for r in rows])
+        rows_all = np.array([r if r is not None else 0 for r in rows], dtype=np.int64)
+        ctrl, servo = self.controller, self.servo
+        dense = [np.ascontiguousarray(a, dtype=float) for a in (
+            discrete.Phi, discrete.Gamma[:, commanded], discrete.C, discrete.D[:, commanded], y_exo)]
+        return superposed_loop(*dense,
+                               rows_all, live, self._n_ctrl, ctrl.params, ctrl.state,
+                               ctrl.buffer, servo.params, servo.state, servo.counts)
+
+
+@numba.njit(cache=True)
+def superposed_loop(Phi, Gc, C, Dc, y_exo, rows, live, n_ctrl, ctrl_params, ctrl_state,
+                    buffer, servo_params, servo_state, counts):
+    """`TiltSystem.run_superposed` in one compiled loop (same arithmetic as its `step`)."""
+    n, n_c = Phi.shape[0], Gc.shape[1]
+    n_m, n_t = y_exo.shape
+    n_servo = servo_state.shape[1]
+    commands = np.zeros((n_c, n_t))
+    y_cmd = np.zeros((C.shape[0], n_t))
+    x = np.zeros(n)
+    x_next = np.zeros(n)
+    c = np.zeros(n_c)
+    previous = np.zeros(n_m)
+    m = np.zeros(2)
+    torques = np.zeros(n_servo)
+    for k in range(n_t):
+        for j in range(n_servo):  # the servo's outputs at this instant
+            c[2 * j], c[2 * j + 1] = servo_state[0, j], servo_state[1, j]
+        for i in range(n_ctrl):
+            m[i] = previous[i]
+        for j in range(n_servo):
+            torques[j] = previous[n_ctrl + j]
+        command = tilt_step(ctrl_params, ctrl_state, buffer, m)
+        servo_step(servo_params, servo_state, counts, command, torques)
+        for r in range(C.shape[0]):  # command-driven outputs y = C x + D c
+            acc = 0.0
+            for i in range(n):
+                acc += C[r, i] * x[i]
+            for i in range(n_c):
+                acc += Dc[r, i] * c[i]
+            y_cmd[r, k] = acc
+        for i in range(n_m):
+            previous[i] = y_exo[i, k] + (y_cmd[rows[i], k] if live[i] else 0.0)
+        for i in range(n_c):
+            commands[i, k] = c[i]
+        for r in range(n):
+            acc = 0.0
+            for i in range(n):
+                acc += Phi[r, i] * x[i]
+            for i in range(n_c):
+                acc += Gc[r, i] * c[i]
+            x_next[r] = acc
+        x, x_next = x_next, x
+    return commands, y_cmd

@@ -190,7 +190,8 @@ def _forced(m: _Modal, u: np.ndarray, eta: np.ndarray):
     """Modal recurrence η[k+1] = μ η[k] + G u[k] over a stretch with inputs."""
     n_cases, _, n_t = u.shape
     if n_cases * m.mu.size <= FILTER_PER_MODE_LIMIT:
-        drive = m.G @ u  # (cases, modes, samples)
+        # (cases, modes, samples); complex @ real would cast u and skip BLAS: 20× slower
+        drive = (m.G.real @ u) + 1j * (m.G.imag @ u)
         for i, mu_i in enumerate(m.mu):
             drive[:, i, :], zf = lfilter(
                 [0.0, 1.0], [1.0, -mu_i], drive[:, i, :], axis=-1, zi=eta[:, i, None]

@@ -14,8 +14,8 @@ primary springs, z_v ∓ c·d1/G; "x:w<n>.<side>" the longitudinal shift ∓ d1�
 wheelset yawed with the alignment. All with their rates (v·d/ds).
 
 The run: the track-driven response of the plant (all outputs, modal fast path), then the
-tilt loop on the command-driven part alone (`run_superposed`, the plant is linear), then
-the full outputs for the recorded commands. Results: `railride.scenario.curving_report`.
+tilt loop on the command-driven part alone (`TiltSystem.run_superposed`, compiled; the
+plant is linear), whose outputs added to the track-driven ones are the full outputs. Results: `railride.scenario.curving_report`.
 """
 
 from __future__ import annotations
@@ -189,53 +189,28 @@ def system_dt(s_car: np.ndarray, v: float) -> float:
 
 def _rail_inputs(model, names, u, irr, s_car, v, G) -> None:
     d1 = next(abs(e.b.at[1]) for e in model.description.elements if e.group == "primary vertical")
+    at_wheelset: dict[float, dict] = {}  # the components at each wheelset, read once
     for channel in model.inputs:
         kind, _, wheel = channel.name.partition(":")
         if kind not in ("y", "z", "x"):
             continue
         s = s_car + channel.x
+        if channel.x not in at_wheelset:
+            at_wheelset[channel.x] = {(name, slope): (irr.component_slope if slope else irr.component)(name, s)
+                                      for name in ("alignment", "vertical", "cross_level")
+                                      for slope in (False, True)}
+        c = at_wheelset[channel.x]
         sign = 1.0 if channel.rail == "left" else -1.0
         if kind == "y":
-            value, slope = irr.component("alignment", s), irr.component_slope("alignment", s)
+            value, slope = c["alignment", False], c["alignment", True]
         elif kind == "z":
-            value = irr.component("vertical", s) - sign * d1 / G * irr.component("cross_level", s)
-            slope = irr.component_slope("vertical", s) - sign * d1 / G * irr.component_slope("cross_level", s)
+            value = c["vertical", False] - sign * d1 / G * c["cross_level", False]
+            slope = c["vertical", True] - sign * d1 / G * c["cross_level", True]
         else:
-            value = -sign * d1 * irr.component_slope("alignment", s)
+            value = -sign * d1 * c["alignment", True]
             slope = np.gradient(value, s) if s.size > 1 else np.zeros_like(s)
         u[names.index(f"w:{channel.name}")] = value
         u[names.index(f"wdot:{channel.name}")] = v * slope
-
-
-def run_superposed(discrete, controller, y_exo: np.ndarray, rows: list[int | None],
-                   commanded: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Closed loop on a linear plant by superposition: the measurements are the
-    track-driven records ``y_exo`` (n_measured, n_t) plus the response to the commands
-    (plant output ``rows[i]``, or none for a signal outside the plant). Same timing as
-    `railride.control.run_closed_loop`: step k reads the measurements of step k − 1.
-    Returns the commands (n_commands, n_t) and the measurements seen."""
-    n_t = y_exo.shape[1]
-    Phi = discrete.Phi
-    Gc = discrete.Gamma[:, commanded]
-    live = [i for i, r in enumerate(rows) if r is not None]
-    Cm = discrete.C[[rows[i] for i in live]]
-    Dm = discrete.D[[rows[i] for i in live]][:, commanded]
-    step = np.hstack([Phi, Gc])
-    read = np.hstack([Cm, Dm])
-    n = Phi.shape[0]
-    xc = np.zeros(n + len(commanded))
-    commands = np.zeros((len(commanded), n_t))
-    seen = np.array(y_exo, dtype=float)
-    controller.reset()
-    previous = seen[:, 0] * 0.0
-    for k in range(n_t):
-        c = controller.step(previous, discrete.dt)
-        commands[:, k] = c
-        xc[n:] = c
-        seen[live, k] += read @ xc
-        previous = seen[:, k]
-        xc[:n] = step @ xc
-    return commands, seen
 
 
 def run(scenario: CurvingScenario, source: str, progress=lambda text: None,
@@ -291,23 +266,29 @@ def run(scenario: CurvingScenario, source: str, progress=lambda text: None,
         if not tilting:
             runs.append(Run("passive", dict(zip(names, y0)), np.zeros(n_t), {}))
             continue
-        runs.append(_tilt_run(scenario, strategy, params, model, system, dm, u, y0, y_ext, names,
-                              g, v, d, lb, shift, line, s_ext[:n_t]))
+        runs.append(_tilt_run(scenario, strategy, params, system, dm, y0, y_ext, names, g, v, d,
+                              shift, line, s_ext[:n_t]))
     return CurvingResult(scenario, source, vehicle, model, line, scenario.dt * np.arange(n_t),
                          s_ext[:n_t], v, a_track, roll_rate, g.floor - 1.0, runs, tilting,
                          scenario.tilt.compensation)
 
 
-def _tilt_run(scenario, strategy, params, model, system, dm, u, y0, y_ext, names, g, v, d, lb,
-              shift, line, s_car) -> Run:
+def tilt_system(scenario: CurvingScenario, strategy: str, params, g: Gains, d: float) -> TiltSystem:
+    """The tilt controller of ``strategy`` with the bolster servos of the vehicle
+    (``params``: its parameters), precedence distance ``d`` (m)."""
     t, tp = scenario.tilt, params.tilt
     max_angle = math.radians(t.max_angle_deg if t.max_angle_deg is not None else tp.max_angle_deg)
     spec = ServoSpec(tp.bandwidth_hz, tp.damping_ratio, max_angle, math.radians(tp.max_rate_deg_s),
                      tp.max_torque)
-    servo = TiltServo(spec, 2, scenario.dt)
     settings = TiltSettings(strategy, t.compensation, t.filter_hz, t.loop_rate, d,
                             math.radians(t.deadband_deg))
-    system_ctl = TiltSystem(TiltController(settings, g, scenario.dt), servo)
+    return TiltSystem(TiltController(settings, g, scenario.dt), TiltServo(spec, 2, scenario.dt))
+
+
+def _tilt_run(scenario, strategy, params, system, dm, y0, y_ext, names, g, v, d, shift, line,
+              s_car) -> Run:
+    t, tp = scenario.tilt, params.tilt
+    system_ctl = tilt_system(scenario, strategy, params, g, d)
     n_t = y0.shape[1]
     exo, rows = [], []
     for name in system_ctl.measurements:
@@ -328,10 +309,7 @@ def _tilt_run(scenario, strategy, params, model, system, dm, u, y0, y_ext, names
             exo.append(y0[names.index(name)])
             rows.append(names.index(name))
     commanded = np.array([system.inputs.index(c) for c in system_ctl.commands])
-    commands, _ = run_superposed(dm, system_ctl, np.array(exo), rows, commanded)
-    full = np.array(u)
-    full[commanded] = commands
-    y = simulate(dm, full, x0=dm.equilibrium(full[:, 0]))
-    out = dict(zip(names, y))
+    commands, y_cmd = system_ctl.run_superposed(dm, np.array(exo), rows, commanded)
+    out = dict(zip(names, y0 + y_cmd))
     out["bolster_1"] = commands[0]
-    return Run(strategy, out, commands[0], dict(servo.hits))
+    return Run(strategy, out, commands[0], system_ctl.servo.hits)
