@@ -11,9 +11,9 @@ import pytest
 from railride.comfort.en12299 import p_ct
 from railride.control.servo import ServoSpec, TiltServo
 from railride.control.tilt import Gains, TiltController, TiltSettings, group_delay
+from railride.engine import Simulation, discretize, state_space
 from railride.model.assembly import GRAVITY, assemble
 from railride.model.description import Body, BodyPoint, InputPoint, ModelDescription, SpringDamper
-from railride.engine import Simulation, discretize, state_space
 from railride.scenario.curving import gains, load_scenario, outputs_for, run, tilt_system, track_inputs
 
 LINE = """format = "railride-line/1"
