@@ -12,6 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from railride.scenario import curving
+from railride.track.linefile import resolve_line
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "jungang-tilting.toml"
 
@@ -20,11 +21,21 @@ def main() -> None:
     spec, source = curving.load_scenario(EXAMPLE)
     spec = spec.model_copy(update={"tilt": spec.tilt.model_copy(update={"assess": []})})
     start = time.perf_counter()
-    result = curving.run(spec, source)
-    wall = time.perf_counter() - start
+    line = resolve_line(spec.line)
+    s0 = line.s_at_km(spec.start_km) if spec.start_km is not None else 0.0
+    short = spec.model_copy(update={"end_km": float(line.km(s0 + 200.0))})
+    curving.run(short, source)  # compiles the loop on first use (cached on disk after)
+    print(f"warm-up on 200 m (first use compiles the loop): {time.perf_counter() - start:.2f} s")
+    walls = []
+    for _ in range(3):
+        start = time.perf_counter()
+        result = curving.run(spec, source)
+        walls.append(time.perf_counter() - start)
+    wall = min(walls)
     simulated = result.t[-1]
     print(f"engine: {simulated:.1f} s simulated ({result.s_car[-1] - result.s_car[0]:.0f} m) "
-          f"in {wall:.2f} s wall: {simulated / wall:.0f}x real time")
+          f"in {wall:.2f} s wall (best of {len(walls)}: {', '.join(f'{w:.2f}' for w in walls)}): "
+          f"{simulated / wall:.0f}x real time")
     # solve_ivp on the plant with the recorded bolster angles as a smooth input (open loop
     # replay of the same closed-loop record): the cost of a general integrator alone
     model, n = result.model, result.model.ndof

@@ -196,18 +196,17 @@ def _rail_inputs(model, names, u, irr, s_car, v, G) -> None:
             continue
         s = s_car + channel.x
         if channel.x not in at_wheelset:
-            at_wheelset[channel.x] = {(name, slope): (irr.component_slope if slope else irr.component)(name, s)
-                                      for name in ("alignment", "vertical", "cross_level")
-                                      for slope in (False, True)}
+            at_wheelset[channel.x] = {name: irr.component_and_slope(name, s)
+                                      for name in ("alignment", "vertical", "cross_level")}
         c = at_wheelset[channel.x]
         sign = 1.0 if channel.rail == "left" else -1.0
         if kind == "y":
-            value, slope = c["alignment", False], c["alignment", True]
+            value, slope = c["alignment"]
         elif kind == "z":
-            value = c["vertical", False] - sign * d1 / G * c["cross_level", False]
-            slope = c["vertical", True] - sign * d1 / G * c["cross_level", True]
+            value = c["vertical"][0] - sign * d1 / G * c["cross_level"][0]
+            slope = c["vertical"][1] - sign * d1 / G * c["cross_level"][1]
         else:
-            value = -sign * d1 * c["alignment", True]
+            value = -sign * d1 * c["alignment"][1]
             slope = np.gradient(value, s) if s.size > 1 else np.zeros_like(s)
         u[names.index(f"w:{channel.name}")] = value
         u[names.index(f"wdot:{channel.name}")] = v * slope

@@ -189,10 +189,15 @@ class _Table:
         return ((c3 * t + c2) * t + c1) * t + c0
 
     def slope(self, s):
+        return self.value_and_slope(s)[1]
+
+    def value_and_slope(self, s):
+        """Value and slope at ``s`` from one search."""
         i, t, inside = self._locate(s)
-        _, c1, c2, c3 = (c.take(i) for c in self.c)
+        c0, c1, c2, c3 = (c.take(i) for c in self.c)
         rate = (((3.0 * c3) * t + 2.0 * c2) * t + c1) * self.inv_h.take(i)
-        return rate if inside is None else rate * inside
+        value = ((c3 * t + c2) * t + c1) * t + c0
+        return value, (rate if inside is None else rate * inside)
 
 
 class _TwoRail:
@@ -211,6 +216,13 @@ class _TwoRail:
     def component_slope(self, name: str, s):
         """d(component)/ds (m/m) at ``s``."""
         return self._get(name, s, "slope")
+
+    def component_and_slope(self, name: str, s):
+        """The named component (m) and its slope (m/m) at ``s``, from one search."""
+        table = self.tables.get(name)
+        if table is None:
+            return np.zeros(np.shape(s)), np.zeros(np.shape(s))
+        return table.value_and_slope(s)
 
     def _pair(self, mean, diff, s, kind, sign):
         a = self._get(mean, s, kind)
