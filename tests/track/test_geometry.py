@@ -98,6 +98,8 @@ def test_evaluate_matches_single_quantities_and_outside_is_held():
     st = line.evaluate(s)
     np.testing.assert_array_equal(st.curvature, line.curvature(s))
     np.testing.assert_array_equal(st.cant_rate, line.cant_rate(s))
+    np.testing.assert_array_equal(st.cant_rate2, line.cant_rate2(s))
+    np.testing.assert_array_equal(st.curvature_rate, line.curvature_rate(s))
     np.testing.assert_array_equal(st.heading, line.heading(s))
     assert line.curvature(-10.0) == line.curvature(0.0) and line.curvature_rate(-10.0) == 0.0
     x, y = line.position(line.length + 20.0)

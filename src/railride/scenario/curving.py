@@ -161,9 +161,10 @@ def track_inputs(model: LinearModel, system, line, irregularity, s_car, v: float
     G, dt = line.rail_spacing, system_dt(s_car, v)
     for body in model.description.bodies:
         s = s_car + body.cg[0]
-        k, k1 = line.curvature(s), line.curvature_rate(s)
-        D, D1, D2 = line.cant(s), line.cant_rate(s), line.cant_rate2(s)
-        phi = np.arcsin(D / G)
+        state = line.evaluate(s)
+        k, k1, D, D1, D2 = (state.curvature, state.curvature_rate, state.cant, state.cant_rate,
+                            state.cant_rate2)
+        phi = state.cant_angle
         c = np.cos(phi)
         p1 = D1 / (G * c)
         p2 = D2 / (G * c) + D1 ** 2 * np.sin(phi) / (G ** 2 * c ** 3)

@@ -112,6 +112,7 @@ class TrackState(NamedTuple):
     cant_angle: np.ndarray  # rad
     heading: np.ndarray  # rad
     gradient: np.ndarray  # m/m
+    cant_rate2: np.ndarray  # d²D/ds², 1/m
 
 
 @dataclass(frozen=True)
@@ -369,7 +370,8 @@ class Line:
         return np.where(j >= 0, self._v_v.take(np.clip(j, 0, None)), np.nan)
 
     def evaluate(self, s) -> TrackState:
-        """Curvature, cant and heading (and their rates) and gradient at ``s`` in one search."""
+        """Curvature, cant and heading (and their rates), gradient and d²D/ds² at ``s`` in
+        one search."""
         s, sc, i, u = self._locate(s)
         inside = s == sc
         D = self._poly(self._dc, i, u)
@@ -382,6 +384,7 @@ class Line:
             np.arcsin(D / G),
             self._heading(s, sc, i, u),
             self.gradient(s),
+            self._poly_rate2(self._dc, i, u, inside),
         )
 
     # ---- summaries ----------------------------------------------------------------
