@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from railride.engine.simulate import Simulation
+from railride.engine.simulation import Simulation
 
 
 @runtime_checkable
