@@ -14,12 +14,16 @@ Per command, from the last command q_k with velocity v_k, at step dt:
    as possible (1/256 grid) such that the legs keep their stopping distance from the stroke
    ends and a leg-speed headroom for the next braking step. If even braking breaks the hard
    stroke or speed limit the platform holds its pose and reports a hard stop.
+
+The three steps are one compiled function (numba, cached on disk), `_limit`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from railride.motion import stewart
@@ -39,27 +43,13 @@ class Limited:
     hard_stop: bool  # even braking broke a hard actuator limit: pose held
 
 
-def _largest(ok) -> float:
-    """Largest s on [0, 1] (a 1/16 grid, then 1/256 inside the first failing interval) with
-    ok true there and at every grid point below; −1 if ok(0) is false. ``ok`` maps an array
-    of s to bools."""
-    flags = ok(GRID)
-    if not flags[0]:
-        return -1.0
-    if flags.all():
-        return 1.0
-    lo = GRID[int(np.argmin(flags)) - 1]
-    fine = lo + GRID[1:-1] / 16.0
-    flags = ok(fine)
-    return float(fine[-1]) if flags.all() else (float(fine[int(np.argmin(flags)) - 1])
-                                                if flags[0] else float(lo))
-
-
 class Limiter:
     """Stateful limiter for one platform at step ``dt`` (s)."""
 
     def __init__(self, platform: Platform, dt: float):
         self.p, self.g, self.dt = platform, platform.geometry, dt
+        self.reset(platform.park)
+        self.step(platform.park)  # compile, or load from numba's cache, before the first tick
         self.reset(platform.park)
 
     def reset(self, pose: np.ndarray) -> None:
@@ -68,81 +58,151 @@ class Limiter:
         self.v = np.zeros(6)
         self.L = stewart.lengths(self.g, self.q)
 
-    def shape(self, target: np.ndarray) -> tuple[np.ndarray, bool, bool]:
-        """Step 1: the target clamped to the ranges and scaled into the valid workspace."""
-        P = self.p.position
-        clamped = np.clip(target, -P, P)
-        env = bool(np.any(clamped != target))
-        if stewart.valid(self.g, clamped, self.g.margin)[0]:
-            return clamped, env, False
-        lam = _largest(lambda s: stewart.valid(self.g, s[:, None] * clamped, self.g.margin))
-        return max(lam, 0.0) * clamped, env, True
-
-    def envelope(self, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Step 2: (braking velocity, velocity towards ``target``) within the envelope."""
-        P, V, A, dt, q, v = self.p.position, self.p.velocity, self.p.acceleration, self.dt, self.q, self.v
-        up = _stop_bound(q, P, A, dt)
-        down = -_stop_bound(-q, P, A, dt)
-        lo = np.maximum.reduce([-V, v - A * dt, down])
-        hi = np.minimum.reduce([V, v + A * dt, up])
-        brake = v - np.clip(v, -A * dt, A * dt)
-        hi = np.maximum(hi, lo)
-        brake = np.clip(brake, lo, hi)
-        return brake, np.clip((target - q) / dt, lo, hi)
-
     def step(self, target) -> Limited:
         """Limit ``target`` (pose from neutral) and advance; the result is safe to send."""
-        shaped, env, act = self.shape(np.asarray(target, dtype=float))
-        brake, wanted = self.envelope(shaped)
-        env = env or bool(np.any(np.abs(wanted - (shaped - self.q) / self.dt) > 1e-12))
-        J = np.abs(stewart.pose_jacobian(self.g, self.q))
-        A = self.p.acceleration
-        headroom = self.dt * (self.p.leg_speed - self.dt * (J @ A))  # m per step
-        dv = wanted - brake
-
-        def soft(mu):
-            vel = brake + mu[:, None] * dv
-            L = stewart.lengths_many(self.g, self.q + self.dt * vel)
-            stop = (vel * vel / (2 * A)) @ J.T
-            return ((L - stop >= self.g.min_length).all(1) & (L + stop <= self.g.max_length).all(1)
-                    & (np.abs(L - self.L) <= headroom).all(1))
-
-        full = self.q + self.dt * wanted
-        L1 = stewart.lengths(self.g, full)
-        stop1 = J @ (wanted * wanted / (2 * A))
-        if ((L1 - stop1).min() >= self.g.min_length and (L1 + stop1).max() <= self.g.max_length
-                and (np.abs(L1 - self.L) <= headroom).all()):
-            mu = 1.0
-        else:
-            mu = _largest(soft)
-        act = act or mu < 1.0
-        hard = False
-        if mu < 0.0:
-            L0 = stewart.lengths(self.g, self.q + self.dt * brake)
-            if ((L0 >= self.g.min_length).all() and (L0 <= self.g.max_length).all()
-                    and (np.abs(L0 - self.L) <= self.p.leg_speed * self.dt).all()):
-                mu = 0.0
-            else:
-                hard = True
-        vel = np.zeros(6) if hard else brake + mu * dv
-        self.q = self.q + self.dt * vel
-        self.v = vel
-        self.L = L1 if mu == 1.0 else stewart.lengths(self.g, self.q)
+        p = self.p
+        self.q, self.v, self.L, env, act, hard = _limit(
+            self.g, p.position, p.velocity, p.acceleration, p.leg_speed, self.dt,
+            self.q, self.v, self.L, np.array(target, dtype=float))  # copied: see Washout.step
         return Limited(self.q.copy(), self.L.copy(), env, act, hard)
 
 
-def _stop_bound(q: np.ndarray, P: np.ndarray, A: np.ndarray, dt: float) -> np.ndarray:
+@numba.njit(cache=True)
+def _limit(g, P, V, A, leg_speed, dt, q, v, L, target):
+    """Steps 1–3 from pose q (m, rad), velocity v and leg lengths L: the next pose, velocity,
+    lengths and the flags (envelope limited, actuator limited, hard stop)."""
+    shaped, env, act = _shape(g, P, target)
+    brake, wanted, dv = np.empty(6), np.empty(6), np.empty(6)
+    for i in range(6):  # step 2, per DOF
+        up = _stop_bound(q[i], P[i], A[i], dt)
+        down = -_stop_bound(-q[i], P[i], A[i], dt)
+        lo = max(-V[i], v[i] - A[i] * dt, down)
+        hi = max(min(V[i], v[i] + A[i] * dt, up), lo)
+        asked = (shaped[i] - q[i]) / dt
+        brake[i] = min(max(v[i] - min(max(v[i], -A[i] * dt), A[i] * dt), lo), hi)
+        wanted[i] = min(max(asked, lo), hi)
+        dv[i] = wanted[i] - brake[i]
+        env = env or abs(wanted[i] - asked) > 1e-12
+    J = stewart.pose_jacobian(g, q)  # step 3: |dL/dq| and the leg travel left per step
+    headroom = np.empty(6)
+    for i in range(6):
+        for j in range(6):
+            J[i, j] = abs(J[i, j])
+        headroom[i] = dt * (leg_speed - dt * _dot(J[i], A))
+    if _keeps_clear(wanted, g, q, L, J, A, headroom, dt):
+        mu = 1.0
+    else:
+        mu = _largest(_blend_keeps_clear, (g, q, L, J, A, headroom, dt, brake, dv))
+    act = act or mu < 1.0
+    hard = False
+    if mu < 0.0:  # braking alone, unless even that breaks the stroke or the leg speed
+        L0 = stewart.lengths(g, _add(q, dt, brake))
+        mu = 0.0
+        for i in range(6):
+            hard = hard or not (g.min_length <= L0[i] <= g.max_length
+                                and abs(L0[i] - L[i]) <= leg_speed * dt)
+    vel = np.zeros(6) if hard else _add(brake, mu, dv)
+    q1 = _add(q, dt, vel)
+    return q1, vel, stewart.lengths(g, q1), env, act, hard
+
+
+@numba.njit(cache=True)
+def _shape(g, P, target):
+    """Step 1: (target clamped to the ranges and scaled into the valid workspace, whether
+    the ranges acted, whether the scaling acted)."""
+    clamped = np.empty(6)
+    env = False
+    for i in range(6):
+        clamped[i] = min(max(target[i], -P[i]), P[i])
+        env = env or clamped[i] != target[i]
+    if stewart.valid_pose(g, clamped, g.margin):
+        return clamped, env, False
+    return _scale(max(_largest(_scaled_valid, (g, clamped)), 0.0), clamped), env, True
+
+
+@numba.njit(cache=True)
+def _scaled_valid(s, g, pose):
+    return stewart.valid_pose(g, _scale(s, pose), g.margin)
+
+
+@numba.njit(cache=True)
+def _stop_bound(q, P, A, dt):
     """Largest v with q + v·dt + v|v|/(2A) ≤ P (the stopping point inside +P)."""
     room = P - q
-    pos = A * (-dt + np.sqrt(dt * dt + 2 * np.maximum(room, 0.0) / A))
-    neg = A * (dt - np.sqrt(dt * dt + 2 * np.maximum(-room, 0.0) / A))
-    return np.where(room >= 0, pos, neg)
+    if room >= 0:
+        return A * (-dt + math.sqrt(dt * dt + 2 * room / A))
+    return A * (dt - math.sqrt(dt * dt + 2 * -room / A))
+
+
+@numba.njit(cache=True)
+def _keeps_clear(vel, g, q, L, J, A, headroom, dt):
+    """Step 3's test of a step velocity: after the step every leg can still stop (stopping
+    distance Σ|J|·v²/2A) inside its stroke, and moves by at most ``headroom`` from L."""
+    L1 = stewart.lengths(g, _add(q, dt, vel))
+    braking = np.empty(6)  # per DOF
+    for j in range(6):
+        braking[j] = vel[j] * vel[j] / (2 * A[j])
+    for i in range(6):
+        stop = _dot(J[i], braking)
+        if not (L1[i] - stop >= g.min_length and L1[i] + stop <= g.max_length
+                and abs(L1[i] - L[i]) <= headroom[i]):
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _blend_keeps_clear(mu, g, q, L, J, A, headroom, dt, brake, dv):
+    return _keeps_clear(_add(brake, mu, dv), g, q, L, J, A, headroom, dt)
+
+
+# inlined: a compiled function passed as a value would keep the caller out of numba's cache
+@numba.njit(cache=True, inline="always")
+def _largest(ok, args):
+    """Largest s on [0, 1] (a 1/16 grid, then 1/256 inside the first failing interval) with
+    ok(s, *args) true there and at every grid point below; −1 if ok(0) is false."""
+    if not ok(GRID[0], *args):
+        return -1.0
+    for i in range(1, GRID.size):
+        if not ok(GRID[i], *args):
+            lo = GRID[i - 1]
+            for j in range(1, GRID.size - 1):
+                if not ok(lo + GRID[j] / 16.0, *args):
+                    return lo + GRID[j - 1] / 16.0
+            return lo + GRID[-2] / 16.0
+    return 1.0
+
+
+@numba.njit(cache=True)
+def _dot(a, b):
+    """a·b."""
+    s = 0.0
+    for i in range(a.size):
+        s += a[i] * b[i]
+    return s
+
+
+@numba.njit(cache=True)
+def _add(x, a, y):
+    """x + a·y."""
+    out = np.empty(x.size)
+    for i in range(x.size):
+        out[i] = x[i] + a * y[i]
+    return out
+
+
+@numba.njit(cache=True)
+def _scale(a, x):
+    """a·x."""
+    out = np.empty(x.size)
+    for i in range(x.size):
+        out[i] = a * x[i]
+    return out
 
 
 def usage(platform: Platform, pose: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, float]:
     """|pose| / range per DOF, and the largest leg travel from neutral over the travel
     available towards that end (0 at neutral, 1 at an end stop)."""
     g, L0 = platform.geometry, platform.home_length
-    travel = np.where(lengths >= L0, (lengths - L0) / (g.max_length - L0),
-                      (L0 - lengths) / (L0 - g.min_length))
-    return np.abs(pose) / platform.position, float(travel.max())
+    travel = max((L - L0) / (g.max_length - L0) if L >= L0 else (L0 - L) / (L0 - g.min_length)
+                 for L in lengths.tolist())
+    return np.abs(pose) / platform.position, travel

@@ -134,14 +134,15 @@ class MotionBase:
         NaN, infinite or absurd values are refused and park the platform (False)."""
         f, omega = np.asarray(f, dtype=float), np.asarray(omega, dtype=float)
         bad = ""
-        with np.errstate(over="ignore", invalid="ignore"):
-            deviation = float(np.linalg.norm(f - GRAVITY * E_Z)) if f.shape == (3,) else math.inf
-        if not (np.isfinite(f).all() and np.isfinite(omega).all()) or f.shape != (3,) or omega.shape != (3,):
+        if f.shape != (3,) or omega.shape != (3,) or not all(map(math.isfinite, f.tolist() + omega.tolist())):
             bad = "non-finite or malformed vehicle state"
-        elif deviation > self.max_f:
-            bad = f"specific force deviates {deviation:.3g} m/s² from g"
-        elif np.abs(omega).max() > self.max_w:
-            bad = f"angular rate {math.degrees(np.abs(omega).max()):.3g} °/s"
+        else:
+            fx, fy, fz = f.tolist()
+            deviation, rate = math.hypot(fx, fy, fz - GRAVITY), max(map(abs, omega.tolist()))
+            if deviation > self.max_f:
+                bad = f"specific force deviates {deviation:.3g} m/s² from g"
+            elif rate > self.max_w:
+                bad = f"angular rate {math.degrees(rate):.3g} °/s"
         if bad:
             self.fault(f"absurd input: {bad}")
             return False

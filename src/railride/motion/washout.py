@@ -13,7 +13,8 @@ A platform at rest tilted by (roll φ, pitch θ) feels f = Rᵀ·g·e_z = (−g 
 g sin φ cos θ, g cos φ cos θ) [D], hence the tilt signs above: a left-hand curve
 (f_y > 0) rolls the platform left side up. The sustained part of f ends in the tilt; the
 position high-passes return to neutral. Filters are exact for inputs held over a step
-(zero-order hold, matrix exponential, scipy.signal.cont2discrete).
+(zero-order hold, matrix exponential, scipy.signal.cont2discrete), all eight channels one
+discrete state-space model; the step is compiled (numba, cached on disk), `_step`.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.linalg import block_diag
@@ -161,7 +163,7 @@ class Washout:
         self.spec = spec
         self.dt = 1.0 / spec.rate_hz
         Phi, Gamma, C, _D, _ = cont2discrete(channels(spec), self.dt, method="zoh")
-        self.Phi, self.Gamma, self.C = Phi, Gamma, C
+        self.Phi, self.Gamma, self.C = (np.ascontiguousarray(m) for m in (Phi, Gamma, C))
         trans = [getattr(spec, d) for d in ("surge", "sway", "heave")]
         rot = [getattr(spec, d) for d in ("roll", "pitch", "yaw")]
         self.k_f = np.array([t.scale for t in trans])
@@ -171,6 +173,8 @@ class Washout:
         self.tilt_rate = math.radians(spec.tilt.rate_limit_deg_s) * self.dt
         self.tilt_max = math.sin(math.radians(spec.tilt.max_deg))
         self.reset()
+        self.step(GRAVITY * E_Z, np.zeros(3))  # compile, or load from numba's cache, now
+        self.reset()
 
     def reset(self) -> None:
         """Zero state: neutral pose, no tilt."""
@@ -179,24 +183,60 @@ class Washout:
         self.beta = np.zeros(3)
 
     def step(self, f: np.ndarray, omega: np.ndarray) -> Cue:
-        """Advance one step with f (m/s²) and ω (rad/s, body axes) held over it."""
-        dyn = np.clip(self.k_f * (np.asarray(f, dtype=float) - GRAVITY * E_Z), -self.lim_f, self.lim_f)
-        f_s = dyn + GRAVITY * E_Z
-        roll, pitch, yaw = self.beta
-        a_i = rotation(roll, pitch, yaw) @ f_s - GRAVITY * E_Z
-        w = np.clip(self.k_w * np.asarray(omega, dtype=float), -self.lim_w, self.lim_w)
-        sr, cr, cp = math.sin(roll), math.cos(roll), math.cos(pitch)
-        qs = w[1] * sr + w[2] * cr
-        rates = np.array([w[0] + qs * math.tan(pitch), w[1] * cr - w[2] * sr, qs / cp])
-        u = np.concatenate([a_i, dyn[:2], rates])
-        self.x = self.Phi @ self.x + self.Gamma @ u
-        y = self.C @ self.x
-        target = np.array([math.asin(np.clip(y[4] / GRAVITY, -self.tilt_max, self.tilt_max)),
-                           -math.asin(np.clip(y[3] / GRAVITY, -self.tilt_max, self.tilt_max))])
-        self.tilt = self.tilt + np.clip(target - self.tilt, -self.tilt_rate, self.tilt_rate)
-        pose = np.concatenate([y[:3], y[5:8] + np.array([self.tilt[0], self.tilt[1], 0.0])])
-        self.beta = pose[3:6]
+        """Advance one step with f (m/s²) and ω (rad/s, body axes) held over it. The inputs
+        are copied into new float arrays, the type compiled at construction: a view or a
+        read-only array would make numba compile another version in the middle of a run."""
+        pose = _step(self.Phi, self.Gamma, self.C, self.k_f, self.lim_f, self.k_w, self.lim_w,
+                     self.tilt_rate, self.tilt_max, self.x, self.tilt, self.beta,
+                     np.array(f, dtype=float), np.array(omega, dtype=float))
         return Cue(pose, self.tilt.copy())
+
+
+@numba.njit(cache=True)
+def _step(Phi, Gamma, C, k_f, lim_f, k_w, lim_w, tilt_rate, tilt_max, x, tilt, beta, f, omega):
+    """One washout step: updates the filter state x, the tilt (roll, pitch; rad) and
+    β (the last pose's roll, pitch, yaw; rad) in place and returns the pose (m, rad)."""
+    roll, pitch = beta[0], beta[1]
+    R = rotation(roll, pitch, beta[2])
+    u = np.empty(8)  # a_I (3), dynamic f_x, f_y (2), Euler rates (3)
+    f_s, w = np.empty(3), np.empty(3)
+    for i in range(3):
+        dyn = min(max(k_f[i] * (f[i] - GRAVITY * E_Z[i]), -lim_f[i]), lim_f[i])
+        f_s[i] = dyn + GRAVITY * E_Z[i]
+        if i < 2:
+            u[3 + i] = dyn
+        w[i] = min(max(k_w[i] * omega[i], -lim_w[i]), lim_w[i])
+    for i in range(3):
+        u[i] = R[i, 0] * f_s[0] + R[i, 1] * f_s[1] + R[i, 2] * f_s[2] - GRAVITY * E_Z[i]
+    sr, cr, cp = math.sin(roll), math.cos(roll), math.cos(pitch)
+    qs = w[1] * sr + w[2] * cr
+    u[5], u[6], u[7] = w[0] + qs * math.tan(pitch), w[1] * cr - w[2] * sr, qs / cp
+    free, forced = _matvec(Phi, x), _matvec(Gamma, u)
+    for i in range(x.size):
+        x[i] = free[i] + forced[i]
+    y = _matvec(C, x)  # positions (3), tilt low-pass x, y (2), angles (3)
+    target = (math.asin(min(max(y[4] / GRAVITY, -tilt_max), tilt_max)),
+              -math.asin(min(max(y[3] / GRAVITY, -tilt_max), tilt_max)))
+    pose = np.empty(6)
+    for i in range(3):
+        pose[i] = y[i]
+    for i in range(2):
+        tilt[i] += min(max(target[i] - tilt[i], -tilt_rate), tilt_rate)
+        pose[3 + i] = y[5 + i] + tilt[i]
+    pose[5] = y[7]
+    for i in range(3):
+        beta[i] = pose[3 + i]
+    return pose
+
+
+@numba.njit(cache=True)
+def _matvec(M, v):
+    """M·v."""
+    out = np.zeros(M.shape[0])
+    for i in range(M.shape[0]):
+        for j in range(M.shape[1]):
+            out[i] += M[i, j] * v[j]
+    return out
 
 
 def platform_specific_force(pose: np.ndarray, accel: np.ndarray) -> np.ndarray:
