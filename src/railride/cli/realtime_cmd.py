@@ -5,9 +5,6 @@ from __future__ import annotations
 
 import importlib.util
 import inspect
-import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import typer
@@ -17,12 +14,12 @@ from railride.errors import InputError
 from railride.realtime.car import RealtimeCar
 from railride.realtime.link import Endpoint, parse_address
 from railride.realtime.protocol import SIM_PORT, TCU_PORT
+from railride.gui import GUI_HTTP_PORT
 from railride.realtime.sim_node import SimConfig, SimNode
 from railride.realtime.tcu_node import build_tcu, run_tcu
 from railride.scenario.curving import CurvingScenario, load_scenario
 
 SCENARIO_ARG = typer.Argument(None, help="Curving scenario TOML (default: TTX on the Jungang line).")
-STOPPED_OK = (0, 130, -signal.SIGINT)  # exit codes of a process stopped by SIGINT
 DURATION = typer.Option(None, help="Stop after this many seconds (default: until Ctrl-C).")
 
 
@@ -54,6 +51,9 @@ def sim(
     sensor_rate: float = typer.Option(500.0, help="TCU_SENSOR rate (Hz)."),
     timeout: float = typer.Option(0.1, help="Tilt command timeout (s)."),
     speed: float = typer.Option(None, help="Start at this speed (km/h; default the scenario's)."),
+    rt_priority: bool = typer.Option(True, "--rt-priority/--no-rt-priority",
+                                     help="Real-time scheduling (SCHED_FIFO, locked memory) "
+                                          "when permitted."),
     duration: float = DURATION,
 ) -> None:
     """The dynamics server: the tilting car and the line in real time."""
@@ -65,7 +65,7 @@ def sim(
     config = SimConfig(dt=1.0 / rate, state_rate=min(state_rate, rate),
                        sensor_rate=min(sensor_rate, rate), timeout=timeout,
                        tcu=[parse_address(a) for a in tcu], subscribers=[parse_address(a) for a in to],
-                       external_tcu=not internal_tcu)
+                       external_tcu=not internal_tcu, realtime=rt_priority)
     sc, base = _scenario(scenario)
     car = RealtimeCar(sc, base, config.dt, None if speed is None else speed / 3.6)
     sensor_dt = round(1.0 / (config.sensor_rate * config.dt)) * config.dt
@@ -84,6 +84,9 @@ def tcu_command(
     sim: str = typer.Option(f"127.0.0.1:{SIM_PORT}", help="Dynamics server address."),
     monitor: list[str] = typer.Option([], help="Also send commands and status here (repeatable)."),
     sensor_rate: float = typer.Option(500.0, help="Rate of the sensor packets it is sent (Hz)."),
+    rt_priority: bool = typer.Option(True, "--rt-priority/--no-rt-priority",
+                                     help="Real-time scheduling (SCHED_FIFO, one priority "
+                                          "below the dynamics server) when permitted."),
     duration: float = DURATION,
 ) -> None:
     """The reference tilt control unit, behind the protocol."""
@@ -92,7 +95,7 @@ def tcu_command(
         _positive(duration, "--duration")
     sc, base = _scenario(scenario)
     run_tcu(build_tcu(sc, base, 1.0 / sensor_rate), parse_address(bind), parse_address(sim),
-            [parse_address(a) for a in monitor], duration)
+            [parse_address(a) for a in monitor], duration, realtime=rt_priority)
 
 
 def _motion_command(listen: str, status: str, actuators: str) -> list[str] | None:
@@ -115,51 +118,56 @@ def _motion_command(listen: str, status: str, actuators: str) -> list[str] | Non
 @app.command()
 def simulator(
     scenario: Path = SCENARIO_ARG,
-    base_port: int = typer.Option(SIM_PORT, help="Ports: sim, TCU, motion, view, actuators = base + 0…4."),
+    base_port: int = typer.Option(SIM_PORT, help="UDP ports: sim, TCU, motion, view, actuators, "
+                                                 "GUI gateway = base + 0…5."),
     record: Path = typer.Option(None, help="Record the view port's traffic to this capture file."),
+    gui: bool = typer.Option(True, "--gui/--no-gui", help="Serve the operator GUI and the 3D view."),
+    http: str = typer.Option(f"127.0.0.1:{GUI_HTTP_PORT}", help="HTTP address of the GUI "
+                             "(HOST:PORT; port 0 picks a free one; 0.0.0.0 for other hosts)."),
     duration: float = DURATION,
 ) -> None:
-    """Dynamics server, reference TCU (and the motion base if installed) on loopback.
+    """Dynamics server, reference TCU (and the motion base if installed) on loopback, and
+    the operator GUI in the browser (docs/gui.md).
 
     Each runs in its own process and session; Ctrl-C (or the end of ``--duration``, which
-    bounds the dynamics server) stops them all with SIGINT."""
-    if not 1024 <= base_port <= 65531:
-        raise InputError(f"must be in 1024…65531, got {base_port}", key="--base-port")
+    bounds the dynamics server) stops them all with SIGINT. Scenario changes made in the
+    GUI restart the processes on the new scenario."""
+    if not 1024 <= base_port <= 65530:
+        raise InputError(f"must be in 1024…65530, got {base_port}", key="--base-port")
     if duration is not None:
         _positive(duration, "--duration")
-    host = "127.0.0.1"
-    sim_a, tcu_a, motion_a, view_a = (f"{host}:{base_port + i}" for i in range(4))
-    head = [sys.executable, "-m", "railride"]
-    extra = [] if scenario is None else [str(scenario)]
-    bounded = [] if duration is None else ["--duration", str(duration)]
-    commands = {"tcu": head + ["tcu", *extra, "--bind", tcu_a, "--sim", sim_a, "--monitor", view_a]}
-    if record is not None:
-        commands["record"] = head + ["record", str(record), "--bind", view_a]
-    motion = _motion_command(motion_a, view_a, f"{host}:{base_port + 4}")
-    if motion is not None:
-        commands["motion"] = head + motion
-    commands["sim"] = head + ["sim", *extra, "--bind", sim_a, "--tcu", tcu_a, "--to", motion_a,
-                              "--to", view_a, *bounded]
-    typer.echo(f"simulator: starting {', '.join(commands)} (ports {base_port}–{base_port + 4}"
-               f"{'' if 'motion' in commands else '; no motion base installed'})", err=True)
-    children = {name: subprocess.Popen(cmd, start_new_session=True) for name, cmd in commands.items()}
-    codes = {}
-    try:  # the dynamics server is the master: the others stop when it does
-        codes["sim"] = children["sim"].wait()
-    except KeyboardInterrupt:
-        typer.echo("simulator: stopping", err=True)
-    finally:
-        for child in children.values():
-            if child.poll() is None:
-                child.send_signal(signal.SIGINT)
-        for name, child in children.items():
-            try:
-                codes[name] = child.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                child.kill()
-                codes[name] = child.wait()
-    failed = {n: c for n, c in codes.items() if c not in STOPPED_OK}
+    from railride.cli.gui_cmd import address
+
+    http_address = address(http, "--http") if gui else None
+    from railride.gui.commands import Settings
+    from railride.gui.supervisor import Ports, Processes, Simulator
+    from railride.vehicles import resolve, shipped
+
+    sc, base = _scenario(scenario)
+    ports = Ports(base_port)
+    processes = Processes(ports, lambda listen, status, send: _motion_command(listen, status, send),
+                          record, gui)
+    runner = Simulator(processes, sc, base, scenario, duration)
+    vehicle = sc.vehicle if sc.vehicle in shipped() else str(resolve(sc.vehicle, base).resolve())
+    settings = Settings(line=sc.line, vehicle=vehicle, strategy=sc.tilt.strategy,
+                        motion=_motion_command("", "", "") is not None,
+                        compensation=sc.tilt.compensation)
+    if gui:
+        from railride.gui.serve import run_simulator
+
+        run_simulator(runner, settings, ports, http_address, record,
+                      fallback=http == f"127.0.0.1:{GUI_HTTP_PORT}")
+    else:
+        names = runner.first(settings)
+        typer.echo(f"simulator: starting {', '.join(names)} (ports {base_port}–{base_port + 4}"
+                   f"{'' if 'motion' in names else '; no motion base installed'})", err=True)
+        try:  # the dynamics server is the master: the others stop when it does
+            processes.children["sim"].wait()
+        except KeyboardInterrupt:
+            typer.echo("simulator: stopping", err=True)
+        finally:
+            processes.close()
+    failed = processes.failures()
     if failed:
         typer.echo(f"simulator: exit codes {failed}", err=True)
         raise typer.Exit(1)
-

@@ -86,6 +86,7 @@ class Action(IntEnum):
     START = 1
     STOP = 2
     PAUSE = 3
+    RESET = 4  # back to the start of the line, at rest, stopped
 
 
 class Set(IntEnum):

@@ -1,0 +1,64 @@
+"""`railride gui` — the operator GUI gateway alone, for a simulator on other hosts;
+`railride viewer RESULT` — a `railride run` output folder in the browser (docs/gui.md)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from railride.cli import app
+from railride.errors import InputError
+from railride.gui import GUI_HTTP_PORT
+from railride.realtime.link import parse_address
+from railride.realtime.protocol import MOTION_PORT, SIM_PORT, TCU_PORT
+
+SCENARIO = typer.Argument(None, help="The curving scenario the simulator runs (default: TTX on "
+                                     "the Jungang line): the line and car the pages draw.")
+HTTP = typer.Option(f"127.0.0.1:{GUI_HTTP_PORT}", help="HTTP address (HOST:PORT; port 0 picks a "
+                                                        "free one; 0.0.0.0 for other hosts).")
+
+
+def address(text: str, option: str) -> tuple[str, int]:
+    """HOST:PORT of ``option``; a bad one is an error naming the option."""
+    try:
+        return parse_address(text)
+    except InputError as exc:
+        raise InputError(str(exc).split(": ", 1)[-1], key=option) from None
+
+
+@app.command()
+def gui(
+    scenario: Path = SCENARIO,
+    listen: str = typer.Option(f"127.0.0.1:{SIM_PORT + 5}", help="UDP address this gateway "
+                               "subscribes on (give it to `railride sim --to`)."),
+    sim: str = typer.Option(f"127.0.0.1:{SIM_PORT}", help="Dynamics server address."),
+    tcu: str = typer.Option(f"127.0.0.1:{TCU_PORT}", help="TCU address."),
+    motion: str = typer.Option(f"127.0.0.1:{MOTION_PORT}", help="Motion base address ('' for none)."),
+    http: str = HTTP,
+) -> None:
+    """The operator GUI and 3D view for a running simulator: subscribes to the protocol,
+    sends operator commands. Scenario changes that need a restart are refused (the
+    processes are not its own); runtime settings work."""
+    from railride.cli.realtime_cmd import _scenario
+    from railride.gui.commands import Settings
+    from railride.gui.serve import run_gateway
+    from railride.vehicles import resolve, shipped
+
+    sc, base = _scenario(scenario)
+    targets = [address(sim, "--sim"), address(tcu, "--tcu")] + ([address(motion, "--motion")] if motion else [])
+    vehicle = sc.vehicle if sc.vehicle in shipped() else str(resolve(sc.vehicle, base).resolve())
+    settings = Settings(line=sc.line, vehicle=vehicle, strategy=sc.tilt.strategy,
+                        motion=bool(motion), compensation=sc.tilt.compensation)
+    run_gateway(settings, base, address(listen, "--listen"), targets, address(http, "--http"))
+
+
+@app.command()
+def viewer(
+    result: Path = typer.Argument(..., help="A `railride run` output folder."),
+    http: str = HTTP,
+) -> None:
+    """A `railride run` output folder in the browser: summary, plots, every channel."""
+    from railride.gui.viewer import serve
+
+    serve(result, address(http, "--http"))

@@ -1,0 +1,171 @@
+"""Operator requests from the browser, validated, and turned into OPERATOR_COMMAND packets
+or scenario changes. A bad request raises `CommandError` naming the field; the gateway
+shows it in the browser and sends nothing.
+
+Browser messages (JSON):
+
+- ``{"type": "run", "action": "start" | "pause" | "stop" | "reset"}``
+- ``{"type": "set", ...}`` with any of ``speed_kmh`` (number, km/h, 0 … line limit),
+  ``line_speed`` (true: follow the line's speed), ``tilt`` (bool), ``compensation``
+  (0 … 1), ``tcu`` ("internal" | "external")
+- ``{"type": "scenario", ...}`` with any of ``line``, ``vehicle`` (shipped name or a path
+  on the simulator's host), ``strategy``, ``motion`` (bool), plus the ``set`` fields.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from railride.control.tilt import STRATEGIES
+from railride.realtime.protocol import Action, OperatorCommand, Set
+from railride.track.linefile import shipped_lines
+from railride.vehicles import shipped as shipped_vehicles
+
+ACTIONS = {"start": Action.START, "pause": Action.PAUSE, "stop": Action.STOP, "reset": Action.RESET}
+SET_FIELDS = ("speed_kmh", "line_speed", "tilt", "compensation", "tcu")
+SCENARIO_FIELDS = ("line", "vehicle", "strategy", "motion")
+
+
+class CommandError(ValueError):
+    """A request the gateway refuses: ``field`` names what is wrong."""
+
+    def __init__(self, field: str, message: str):
+        super().__init__(f"{field}: {message}")
+        self.field, self.message = field, message
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the operator has chosen. Runtime settings go over the protocol; scenario
+    settings (line, vehicle, strategy, motion) need the processes restarted."""
+
+    line: str
+    vehicle: str
+    strategy: str
+    motion: bool
+    compensation: float
+    tilt: bool = True
+    external_tcu: bool = True
+    speed: float | None = None  # m/s setpoint; None: follow the line's speed
+
+
+def _bool(value, field: str) -> bool:
+    if not isinstance(value, bool):
+        raise CommandError(field, f"expected true or false, got {value!r}")
+    return value
+
+
+def _number(value, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise CommandError(field, f"expected a number, got {value!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise CommandError(field, f"expected a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise CommandError(field, f"expected a finite number, got {value!r}")
+    return number
+
+
+def _unknown(message: dict, allowed: tuple) -> None:
+    extra = sorted(set(message) - set(allowed) - {"type"})
+    if extra:
+        raise CommandError(extra[0], f"unknown field; expected one of {', '.join(allowed)}")
+
+
+def run_command(message: dict) -> OperatorCommand:
+    """START, PAUSE, STOP or RESET."""
+    _unknown(message, ("action",))
+    action = message.get("action")
+    if action not in ACTIONS:
+        raise CommandError("action", f"expected one of {', '.join(ACTIONS)}, got {action!r}")
+    return OperatorCommand(action=ACTIONS[action])
+
+
+def apply_set(settings: Settings, message: dict, speed_max: float | None) -> Settings:
+    """The settings with the runtime fields of ``message`` applied; ``speed_max`` (m/s)
+    is the line's limit (None: the line has none)."""
+    changes = {}
+    if "speed_kmh" in message:
+        v = _number(message["speed_kmh"], "speed_kmh")
+        if v < 0:
+            raise CommandError("speed_kmh", f"must be >= 0 km/h, got {v:g}")
+        if speed_max is not None and v / 3.6 > speed_max + 1e-9:
+            raise CommandError("speed_kmh", f"{v:g} km/h is above the line's speed limit of "
+                                            f"{3.6 * speed_max:.0f} km/h")
+        changes["speed"] = v / 3.6
+    if "line_speed" in message:
+        if _bool(message["line_speed"], "line_speed"):
+            changes["speed"] = None
+    if "tilt" in message:
+        changes["tilt"] = _bool(message["tilt"], "tilt")
+    if "compensation" in message:
+        c = _number(message["compensation"], "compensation")
+        if not 0.0 <= c <= 1.0:
+            raise CommandError("compensation", f"must be between 0 and 1, got {c:g}")
+        changes["compensation"] = c
+    if "tcu" in message:
+        if message["tcu"] not in ("internal", "external"):
+            raise CommandError("tcu", f"expected 'internal' or 'external', got {message['tcu']!r}")
+        changes["external_tcu"] = message["tcu"] == "external"
+    return replace(settings, **changes)
+
+
+def set_command(settings: Settings, message: dict) -> OperatorCommand:
+    """The OPERATOR_COMMAND that applies the runtime fields present in ``message``."""
+    bits = 0
+    if "speed_kmh" in message or "line_speed" in message:
+        bits |= Set.LINE_SPEED if settings.speed is None else Set.SPEED
+    if "tilt" in message:
+        bits |= Set.TILT
+    if "compensation" in message:
+        bits |= Set.COMPENSATION
+    if "tcu" in message:
+        bits |= Set.TCU
+    return settings_command(settings, bits)
+
+
+def settings_command(settings: Settings, bits: int | None = None) -> OperatorCommand:
+    """An OPERATOR_COMMAND carrying ``settings`` (all runtime fields unless ``bits``)."""
+    if bits is None:
+        bits = (Set.TILT | Set.COMPENSATION | Set.TCU
+                | (Set.LINE_SPEED if settings.speed is None else Set.SPEED))
+    return OperatorCommand(action=Action.NONE, set=int(bits),
+                           speed_setpoint=settings.speed or 0.0,
+                           tilt_enabled=int(settings.tilt), tcu_external=int(settings.external_tcu),
+                           compensation=settings.compensation)
+
+
+def _name_or_path(value, field: str, shipped: list[str], base: Path | None) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise CommandError(field, f"expected a name or a path, got {value!r}")
+    value = value.strip()
+    if value in shipped:
+        return value
+    path = Path(value)
+    if base is not None and not path.is_absolute():
+        path = base / path
+    if not path.is_file():
+        raise CommandError(field, f"unknown {field} {value!r}: not a shipped one "
+                                  f"({', '.join(shipped)}) nor a file on the simulator's host")
+    return str(path.resolve())
+
+
+def apply_scenario(settings: Settings, message: dict, base: Path | None) -> Settings:
+    """The settings with the scenario fields of ``message`` applied (checked: names or
+    files that exist, a known strategy); paths are relative to ``base``."""
+    changes = {}
+    if "line" in message:
+        changes["line"] = _name_or_path(message["line"], "line", shipped_lines(), base)
+    if "vehicle" in message:
+        changes["vehicle"] = _name_or_path(message["vehicle"], "vehicle", shipped_vehicles(), base)
+    if "strategy" in message:
+        if message["strategy"] not in STRATEGIES:
+            raise CommandError("strategy", f"expected one of {', '.join(STRATEGIES)}, "
+                                           f"got {message['strategy']!r}")
+        changes["strategy"] = message["strategy"]
+    if "motion" in message:
+        changes["motion"] = _bool(message["motion"], "motion")
+    return replace(settings, **changes)

@@ -1,0 +1,128 @@
+"""Ride values computed live from the vehicle state stream: running continuous comfort Cc
+(EN 12299: r.m.s. of the weighted acceleration over the last 5 s, Wd lateral, Wb
+vertical) and P_CT after each curve transition.
+
+Both read the specific force at the driver's seat of VEHICLE_STATE (the only car body
+acceleration the protocol carries), in m/s². The stream's rate is estimated from its
+first samples' simulation times.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+from railride.comfort.en12299 import p_ct
+from railride.comfort.weighting import WeightingFilter
+
+CC_WINDOW = 5.0  # s, EN 12299 Cc
+RATE_SAMPLES = 20  # samples used to estimate the stream's rate
+CC_UPDATE = 0.2  # s of samples gathered before Cc is computed again (a filter call costs ~0.3 ms)
+PCT_MARGIN = 50.0  # m of track before and after a transition in its P_CT window
+JERK_FILTER_HZ = 2.0  # low-pass before differentiating (as the curving report)
+KEEP_S = 120.0  # s of raw samples kept for P_CT windows
+
+
+class RunningComfort:
+    """Cc_y and Cc_z (m/s²) over the last `CC_WINDOW` s; `add` samples, `value` reads."""
+
+    def __init__(self):
+        self.reset()
+
+    def reset(self) -> None:
+        self.fs: float | None = None
+        self._t: list[float] = []
+        self._pending: list[tuple[float, float]] = []
+        self._filters = None
+        self._rings = None
+        self._n = 0
+
+    def add(self, t: float, ay: float, az: float) -> None:
+        """One sample: sim time (s), lateral and vertical specific force (m/s²)."""
+        self._pending.append((ay, az))
+        if self.fs is None:
+            self._t.append(t)
+            if len(self._t) >= RATE_SAMPLES:
+                dt = float(np.median(np.diff(self._t)))
+                self.fs = 1.0 / dt if dt > 0 else None
+                if self.fs is not None:
+                    self._filters = (WeightingFilter("Wd", self.fs), WeightingFilter("Wb", self.fs))
+                    self._rings = np.zeros((2, max(int(round(CC_WINDOW * self.fs)), 1)))
+
+    def value(self) -> tuple[float | None, float | None]:
+        """(Cc_y, Cc_z) in m/s², None until the stream's rate is known."""
+        if self._filters is None:
+            return None, None
+        if self._pending and (len(self._pending) >= CC_UPDATE * self.fs or self._n == 0):
+            data = np.array(self._pending)
+            self._pending.clear()
+            size = self._rings.shape[1]
+            idx = None
+            for axis in (0, 1):
+                weighted = self._filters[axis].process(data[:, axis])[-size:]
+                idx = (self._n + np.arange(weighted.size)) % size
+                self._rings[axis, idx] = weighted * weighted
+            self._n += idx.size
+        filled = min(self._n, self._rings.shape[1])
+        if filled == 0:
+            return None, None
+        mean = self._rings.sum(axis=1) / filled
+        return math.sqrt(mean[0]), math.sqrt(mean[1])
+
+
+class TransitionComfort:
+    """P_CT (standing, %) of each curve transition once the car is `PCT_MARGIN` past its
+    end: the largest |lateral acceleration|, |jerk| (of the acceleration low-passed at
+    2 Hz) and |roll rate| (°/s) from `PCT_MARGIN` before its start to `PCT_MARGIN` after
+    its end. A transition whose window was not seen from its beginning is skipped."""
+
+    def __init__(self, transitions: list[dict], start_km: float):
+        self.transitions, self.start_km = transitions, start_km
+        self.results: list[dict] = []
+        self.reset()
+
+    def reset(self) -> None:
+        self._data: list[tuple[float, float, float, float]] = []  # t, s, ay, roll rate
+        self._done: set[int] = set()
+        self.results = []
+
+    def add(self, t: float, s: float, ay: float, roll_rate: float) -> None:
+        """One sample: sim time (s), position (m), lateral acceleration (m/s²), roll rate (rad/s)."""
+        self._data.append((t, s, ay, roll_rate))
+        if t - self._data[0][0] > KEEP_S and len(self._data) > 1000:
+            del self._data[:len(self._data) // 4]
+
+    def check(self, s_now: float) -> list[dict]:
+        """The transitions completed since the last call, with their P_CT."""
+        new = []
+        for i, tr in enumerate(self.transitions):
+            if i in self._done or s_now < tr["end"] + PCT_MARGIN:
+                continue
+            self._done.add(i)
+            result = self._evaluate(tr)
+            if result is not None:
+                self.results.append(result)
+                new.append(result)
+        return new
+
+    def _evaluate(self, tr: dict) -> dict | None:
+        if len(self._data) < 16:
+            return None
+        data = np.array(self._data)
+        t, s = data[:, 0], data[:, 1]
+        inside = (s >= tr["start"] - PCT_MARGIN) & (s <= tr["end"] + PCT_MARGIN)
+        if inside.sum() < 16 or s[inside].min() > tr["start"] - PCT_MARGIN + 5.0:
+            return None
+        dt = float(np.median(np.diff(t[inside])))
+        if not dt > 0:
+            return None
+        ay, rr = data[inside, 2], np.degrees(data[inside, 3])
+        smooth = sosfiltfilt(butter(2, min(JERK_FILTER_HZ, 0.4 / dt), fs=1.0 / dt, output="sos"), ay)
+        jerk = np.gradient(smooth, dt)
+        a_max, j_max, r_max = (float(np.abs(v).max()) for v in (ay, jerk, rr))
+        value = p_ct(a_max, j_max, r_max).values[0]
+        return {"curve": tr["curve"], "which": tr["which"],
+                "km": round(self.start_km + tr["start"] / 1000.0, 3), "p_ct": round(value, 2),
+                "accel": round(a_max, 3), "jerk": round(j_max, 3), "roll_rate_deg_s": round(r_max, 2)}

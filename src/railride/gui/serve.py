@@ -1,0 +1,93 @@
+"""Running the gateway: inside `railride simulator` (owning the processes, so that scenario
+changes restart them) or alone as `railride gui` (a subscriber on any host)."""
+
+from __future__ import annotations
+
+import asyncio
+import signal
+import sys
+
+from railride.errors import InputError
+from railride.gui.commands import CommandError, Settings
+from railride.gui.gateway import Gateway
+from railride.gui.supervisor import Ports, Simulator
+
+CHECK_PERIOD = 0.5  # s between checks that the dynamics server still runs
+
+
+def _log(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def announce(host: str, port: int) -> None:
+    """Print where the pages are (the operator GUI and the 3D view)."""
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+    _log(f"gui: operator GUI at http://{shown}:{port}/ ; 3D view at http://{shown}:{port}/view")
+
+
+def _platform(motion: bool):
+    if not motion:
+        return None
+    from railride.motion.platform import load_platform
+
+    return load_platform()
+
+
+async def _until_stopped(check=lambda: False) -> None:
+    """Return on SIGINT or SIGTERM, or once ``check()`` is true."""
+    stop = asyncio.Event()
+    loop = asyncio.get_running_loop()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        loop.add_signal_handler(sig, stop.set)
+    while not stop.is_set() and not check():
+        try:
+            await asyncio.wait_for(stop.wait(), CHECK_PERIOD)
+        except asyncio.TimeoutError:
+            pass
+
+
+def _gateway(settings: Settings, *args, **kwargs) -> Gateway:
+    """The gateway; the scenario's faults as `InputError` naming the field."""
+    try:
+        return Gateway(settings, *args, platform=_platform(settings.motion), **kwargs)
+    except CommandError as exc:
+        raise InputError(exc.message, key=exc.field) from None
+
+
+def run_simulator(simulator: Simulator, settings: Settings, ports: Ports, http, record,
+                  fallback: bool = False) -> None:
+    """Start the processes and the gateway on base + 5; serve until Ctrl-C or until the
+    dynamics server ends (its ``--duration``); then stop everything. ``fallback``: serve
+    on a free port if ``http``'s is in use."""
+
+    async def main():
+        relay = [(ports.host, ports.base + 3)] if record is not None else []
+        gateway = _gateway(settings, simulator.base, (ports.host, ports.base + 5),
+                           [(ports.host, ports.base + i) for i in (0, 1, 2)], relay,
+                           restart=simulator.restart)
+        names = simulator.first(settings)
+        _log(f"simulator: starting {', '.join(names)} (ports {ports.base}–{ports.base + 5})")
+        try:
+            announce(*gateway.listen(http, fallback))
+            await _until_stopped(simulator.processes.sim_exited)
+        finally:
+            gateway.close()
+            await asyncio.get_running_loop().run_in_executor(None, simulator.processes.close)
+
+    asyncio.run(main())
+
+
+def run_gateway(settings: Settings, base, listen, targets, http) -> None:
+    """The gateway alone: subscribe on ``listen``, command ``targets``, serve ``http``."""
+
+    async def main():
+        gateway = _gateway(settings, base, listen, targets)
+        try:
+            announce(*gateway.listen(http))
+            _log(f"gui: subscribed on {gateway.link.address[0]}:{gateway.link.address[1]}, "
+                 f"commands to {', '.join(f'{h}:{p}' for h, p in targets)}")
+            await _until_stopped()
+        finally:
+            gateway.close()
+
+    asyncio.run(main())

@@ -1,0 +1,129 @@
+// Shared by the operator GUI and the 3D view: the WebSocket link to the gateway, the
+// simulation clock used to extrapolate between samples, the line geometry, and the
+// display-delay statistics (window.railride) that the benchmark reads.
+
+export const stats = { delays: [], frames: 0, samples: 0, latest: null, history: [], errors: [] };
+const HISTORY = 3000; // samples kept in stats.history (60 s at 50 Hz)
+window.railride = stats;
+
+// One WebSocket to the gateway, reconnecting; `request` resolves with the reply.
+export class Link {
+  constructor(kind, handlers) {
+    this.kind = kind;
+    this.handlers = handlers;
+    this.nextId = 1;
+    this.pending = new Map();
+    this.connect();
+  }
+
+  connect() {
+    const scheme = location.protocol === 'https:' ? 'wss' : 'ws';
+    const ws = new WebSocket(`${scheme}://${location.host}/ws?kind=${this.kind}`);
+    this.ws = ws;
+    ws.onmessage = (event) => {
+      const message = JSON.parse(event.data);
+      if (message.id && this.pending.has(message.id)) {
+        this.pending.get(message.id)(message);
+        this.pending.delete(message.id);
+      }
+      const handler = this.handlers[message.type];
+      if (handler) handler(message);
+    };
+    ws.onopen = () => this.handlers.opened && this.handlers.opened();
+    ws.onclose = () => {
+      if (this.handlers.closed) this.handlers.closed();
+      setTimeout(() => this.connect(), 1000);
+    };
+  }
+
+  send(message) {
+    if (this.ws.readyState === WebSocket.OPEN) this.ws.send(JSON.stringify(message));
+  }
+
+  request(message) {
+    return new Promise((resolve) => {
+      if (this.ws.readyState !== WebSocket.OPEN) {
+        resolve({ type: 'error', field: 'connection', message: 'connection: not connected to the gateway' });
+        return;
+      }
+      const id = this.nextId++;
+      this.pending.set(id, resolve);
+      this.ws.send(JSON.stringify({ ...message, id }));
+    });
+  }
+}
+
+// Simulation time against this browser's clock (s). The offset follows the smallest
+// arrival delay seen (the least-delayed sample is the best estimate), drifting up slowly,
+// and resyncs after a gap (pause, reconnect) or when simulation time goes back (reset).
+export class SimClock {
+  constructor() {
+    this.offset = null;
+    this.lastArrival = -Infinity;
+    this.lastSim = -Infinity;
+  }
+
+  arrive(simTime) {
+    const now = performance.now() / 1000;
+    const offset = now - simTime;
+    if (this.offset === null || offset < this.offset || now - this.lastArrival > 0.3
+        || simTime < this.lastSim) {
+      this.offset = offset;
+    } else {
+      this.offset += (offset - this.offset) * 0.02;
+    }
+    this.lastArrival = now;
+    this.lastSim = simTime;
+  }
+
+  now() {
+    return performance.now() / 1000 - (this.offset ?? 0);
+  }
+}
+
+// The line as sent by /api/line: arrays every `spacing` m, read by linear interpolation.
+export class LineGeometry {
+  constructor(data) {
+    this.data = data;
+    this.spacing = data.spacing;
+    this.n = data.s.length;
+    this.length = data.length;
+  }
+
+  at(s) {
+    const d = this.data;
+    const x = Math.min(Math.max(s / this.spacing, 0), this.n - 1.000001);
+    const i = Math.floor(x);
+    const f = x - i;
+    const lerp = (a) => a[i] + (a[i + 1] - a[i]) * f;
+    let px = lerp(d.x), py = lerp(d.y), heading = lerp(d.heading);
+    if (s < 0 || s > this.length) { // beyond the ends: straight on
+      const over = s < 0 ? s : s - this.length;
+      px += over * Math.cos(heading);
+      py += over * Math.sin(heading);
+    }
+    return { x: px, y: py, heading, cant: lerp(d.cant_angle), elevation: lerp(d.elevation),
+             curvature: lerp(d.curvature) };
+  }
+}
+
+// Epoch milliseconds now, on the clock the gateway's `tw` stamps use.
+export function epochMs() {
+  return performance.timeOrigin + performance.now();
+}
+
+// Keep a sample in stats.history (what the tests and the benchmark read).
+export function remember(sample) {
+  stats.latest = sample;
+  stats.samples++;
+  stats.history.push(sample);
+  if (stats.history.length > HISTORY + 500) stats.history.splice(0, 500);
+}
+
+// Record the delay from a sample's creation (its `tw`) to now, once per sample.
+export function shown(sample) {
+  if (!sample || sample.__shown) return;
+  sample.__shown = true;
+  const delay = epochMs() - sample.tw;
+  if (stats.delays.length < 200000) stats.delays.push(delay);
+}

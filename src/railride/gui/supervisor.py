@@ -1,0 +1,209 @@
+"""The simulator's child processes on loopback, started, stopped and restarted together.
+
+`Processes` runs one set — dynamics server, reference TCU, motion base (optional) — for
+a scenario file, each in its own process and session, plus a recorder that outlives
+restarts. A scenario the operator changes (line, vehicle, tilt strategy, compensation,
+motion base, internal or external TCU at start) is written to a scenario file in a
+private folder and the set is restarted on it: the real-time processes never learn
+about the GUI, they only see their command line and the protocol.
+
+Ports are base + 0…5: sim, TCU, motion, view (recorder), actuators, GUI gateway.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from railride.gui.commands import Settings
+from railride.scenario.curving import CurvingScenario
+from railride.vehicles import shipped as shipped_vehicles
+
+STOPPED_OK = (0, 130, -signal.SIGINT)  # exit codes of a process stopped by SIGINT
+STOP_TIMEOUT = 10.0  # s a child gets to stop on SIGINT before it is killed
+
+
+@dataclass(frozen=True)
+class Ports:
+    """The simulator's UDP ports on ``host``: base + 0…5."""
+
+    base: int
+    host: str = "127.0.0.1"
+
+    def address(self, offset: int) -> str:
+        return f"{self.host}:{self.base + offset}"
+
+    sim = property(lambda self: self.address(0))
+    tcu = property(lambda self: self.address(1))
+    motion = property(lambda self: self.address(2))
+    view = property(lambda self: self.address(3))
+    actuators = property(lambda self: self.address(4))
+    gui = property(lambda self: self.address(5))
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot write {value!r} to TOML")
+
+
+def to_toml(data: dict) -> str:
+    """A TOML document for a dict of scalars, lists and one level of tables (None left out)."""
+    lines, tables = [], []
+    for key, value in data.items():
+        if isinstance(value, dict):
+            tables.append((key, value))
+        elif value is not None:
+            lines.append(f"{key} = {_toml_value(value)}")
+    for name, table in tables:
+        lines.append(f"\n[{name}]")
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items() if v is not None)
+    return "\n".join(lines) + "\n"
+
+
+def scenario_file(scenario: CurvingScenario, base: Path | None, settings: Settings,
+                  folder: Path) -> Path:
+    """``scenario`` with the operator's settings, written to ``folder``; vehicle and line
+    paths made absolute (the vehicle relative to ``base``, the line to the working
+    directory, as the simulator reads them)."""
+    data = scenario.model_dump()
+    vehicle = settings.vehicle
+    if vehicle not in shipped_vehicles() and base is not None and not Path(vehicle).is_absolute():
+        vehicle = str((base / vehicle).resolve())
+    line = settings.line if not Path(settings.line).exists() else str(Path(settings.line).resolve())
+    data.update(vehicle=vehicle, line=line)
+    data["tilt"].update(strategy=settings.strategy, compensation=settings.compensation)
+    path = folder / "scenario.toml"
+    path.write_text(to_toml(data))
+    return path
+
+
+class Processes:
+    """The child processes of `railride simulator`.
+
+    ``motion_args(listen, status, send)`` gives the motion node's arguments (None when
+    no motion base is installed); ``gui`` adds the gateway's port to the subscribers."""
+
+    def __init__(self, ports: Ports, motion_args, record: Path | None, gui: bool,
+                 log=lambda text: print(text, file=sys.stderr, flush=True)):
+        self.ports, self.motion_args, self.record, self.gui, self.log = ports, motion_args, record, gui, log
+        self.head = [sys.executable, "-m", "railride"]
+        self.children: dict[str, subprocess.Popen] = {}
+        self.recorder: subprocess.Popen | None = None
+        self.codes: dict[str, list[int]] = {}
+        self._lock = threading.Lock()
+        self._folder = tempfile.TemporaryDirectory(prefix="railride-simulator-")
+
+    @property
+    def folder(self) -> Path:
+        """Private folder for the scenario files written for restarts."""
+        return Path(self._folder.name)
+
+    def commands(self, scenario: Path | None, motion: bool, internal_tcu: bool,
+                 duration: float | None) -> dict[str, list[str]]:
+        """The command line of each child, by name (the dynamics server last)."""
+        p, head = self.ports, self.head
+        extra = [] if scenario is None else [str(scenario)]
+        gui_to = ["--to", p.gui] if self.gui else []
+        commands = {"tcu": head + ["tcu", *extra, "--bind", p.tcu, "--sim", p.sim,
+                                   "--monitor", p.view, *(["--monitor", p.gui] if self.gui else [])]}
+        args = self.motion_args(p.motion, p.gui if self.gui else p.view, p.actuators) if motion else None
+        if args is not None:
+            commands["motion"] = head + args
+        commands["sim"] = head + ["sim", *extra, "--bind", p.sim, "--tcu", p.tcu,
+                                  *(["--to", p.motion] if args is not None else []), "--to", p.view,
+                                  *gui_to, *([] if duration is None else ["--duration", str(duration)]),
+                                  *(["--internal-tcu"] if internal_tcu else [])]
+        return commands
+
+    def start(self, scenario: Path | None, motion: bool, internal_tcu: bool,
+              duration: float | None) -> list[str]:
+        """Start the set (and the recorder, once); the names started."""
+        with self._lock:
+            if self.record is not None and self.recorder is None:
+                self.recorder = subprocess.Popen(self.head + ["record", str(self.record), "--bind",
+                                                              self.ports.view], start_new_session=True)
+            commands = self.commands(scenario, motion, internal_tcu, duration)
+            self.children = {name: subprocess.Popen(cmd, start_new_session=True)
+                             for name, cmd in commands.items()}
+            return list(commands)
+
+    def sim_exited(self) -> bool:
+        """True once the dynamics server has ended by itself (e.g. its --duration)."""
+        sim = self.children.get("sim")
+        return sim is not None and not self._lock.locked() and sim.poll() is not None
+
+    def stop(self, recorder: bool = False) -> None:
+        """SIGINT to every child (and the recorder if asked), then wait; kill stragglers."""
+        with self._lock:
+            children = dict(self.children)
+            if recorder and self.recorder is not None:
+                children["record"] = self.recorder
+                self.recorder = None
+            self.children = {}
+            for child in children.values():
+                if child.poll() is None:
+                    child.send_signal(signal.SIGINT)
+            deadline = time.monotonic() + STOP_TIMEOUT
+            for name, child in children.items():
+                try:
+                    code = child.wait(timeout=max(deadline - time.monotonic(), 0.1))
+                except subprocess.TimeoutExpired:
+                    child.kill()
+                    code = child.wait()
+                self.codes.setdefault(name, []).append(code)
+
+    def failures(self) -> dict[str, list[int]]:
+        """Exit codes other than a clean stop, by child."""
+        return {n: [c for c in codes if c not in STOPPED_OK] for n, codes in self.codes.items()
+                if any(c not in STOPPED_OK for c in codes)}
+
+    def close(self) -> None:
+        self.stop(recorder=True)
+        self._folder.cleanup()
+
+
+class Simulator:
+    """The processes run on the operator's settings, restartable on new ones, within an
+    overall ``duration`` (s of wall time; None: until stopped)."""
+
+    def __init__(self, processes: Processes, scenario: CurvingScenario, base: Path | None,
+                 source: Path | None, duration: float | None):
+        self.processes, self.scenario, self.base, self.source = processes, scenario, base, source
+        self.end = None if duration is None else time.monotonic() + duration
+        self.restarts = 0
+
+    def remaining(self) -> float | None:
+        return None if self.end is None else max(self.end - time.monotonic(), 0.001)
+
+    def start(self, settings: Settings, path: Path | None = None) -> list[str]:
+        """Start on ``settings`` from scenario file ``path`` (None: write one)."""
+        if path is None:
+            path = scenario_file(self.scenario, self.base, settings, self.processes.folder)
+        return self.processes.start(path, settings.motion, not settings.external_tcu, self.remaining())
+
+    def first(self, settings: Settings) -> list[str]:
+        """The first start, on the user's own scenario file (None: the default scenario)."""
+        return self.processes.start(self.source, settings.motion, not settings.external_tcu,
+                                    self.remaining())
+
+    def restart(self, settings: Settings) -> None:
+        """Stop the set, then start it on ``settings`` (blocking, seconds)."""
+        self.processes.log(f"simulator: restarting on {settings.line}, {settings.vehicle}, "
+                           f"{settings.strategy}, motion {'on' if settings.motion else 'off'}")
+        self.processes.stop()
+        self.restarts += 1
+        self.start(settings)

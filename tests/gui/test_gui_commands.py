@@ -1,0 +1,66 @@
+"""Operator requests: validation with errors naming the field, and the OPERATOR_COMMAND
+packets they become (SI units on the wire)."""
+
+from __future__ import annotations
+
+import pytest
+
+from railride.gui.commands import (CommandError, Settings, apply_scenario, apply_set,
+                                   run_command, set_command, settings_command)
+from railride.realtime.protocol import Action, OperatorCommand, Set, decode, encode
+
+SETTINGS = Settings(line="jungang", vehicle="ttx", strategy="precedence", motion=True,
+                    compensation=0.65)
+LIMIT = 115 / 3.6  # m/s
+
+
+def wire(command: OperatorCommand) -> OperatorCommand:
+    """Through encode and decode, as the simulation receives it."""
+    return decode(encode(command, 0, 1, 0, 0.0))[1]
+
+
+def test_speed_setpoint_goes_out_in_m_per_s():
+    settings = apply_set(SETTINGS, {"speed_kmh": 90}, LIMIT)
+    m = wire(set_command(settings, {"speed_kmh": 90}))
+    assert m.set == Set.SPEED and m.speed_setpoint == pytest.approx(25.0)
+    m = wire(set_command(apply_set(settings, {"line_speed": True}, LIMIT), {"line_speed": True}))
+    assert m.set == Set.LINE_SPEED
+
+
+@pytest.mark.parametrize("message, field, words", [
+    ({"speed_kmh": 116}, "speed_kmh", "above the line's speed limit of 115 km/h"),
+    ({"speed_kmh": -1}, "speed_kmh", ">= 0"),
+    ({"speed_kmh": "fast"}, "speed_kmh", "expected a number"),
+    ({"speed_kmh": float("nan")}, "speed_kmh", "finite"),
+    ({"compensation": 1.2}, "compensation", "between 0 and 1"),
+    ({"tilt": "yes"}, "tilt", "true or false"),
+    ({"tcu": "remote"}, "tcu", "'internal' or 'external'"),
+])
+def test_bad_settings_name_the_field(message, field, words):
+    with pytest.raises(CommandError) as error:
+        apply_set(SETTINGS, message, LIMIT)
+    assert error.value.field == field and words in str(error.value)
+    assert str(error.value).startswith(f"{field}: ")
+
+
+def test_runtime_settings_and_actions():
+    settings = apply_set(SETTINGS, {"tilt": False, "compensation": 0.4, "tcu": "internal"}, LIMIT)
+    m = wire(settings_command(settings))
+    assert m.set == Set.TILT | Set.COMPENSATION | Set.TCU | Set.LINE_SPEED
+    assert (m.tilt_enabled, m.compensation, m.tcu_external) == (0, 0.4, 0)
+    assert wire(run_command({"action": "reset"})).action == Action.RESET
+    with pytest.raises(CommandError, match="action: expected one of start, pause, stop, reset"):
+        run_command({"action": "jump"})
+
+
+def test_scenario_fields_are_checked(tmp_path):
+    with pytest.raises(CommandError, match="line: unknown line 'atlantis'"):
+        apply_scenario(SETTINGS, {"line": "atlantis"}, None)
+    with pytest.raises(CommandError, match="strategy: expected one of"):
+        apply_scenario(SETTINGS, {"strategy": "guess"}, None)
+    line = tmp_path / "my-line.toml"
+    line.write_text("x")
+    settings = apply_scenario(SETTINGS, {"line": "my-line.toml", "vehicle": "ttx-nontilting",
+                                         "motion": False}, tmp_path)
+    assert settings.line == str(line.resolve()) and settings.vehicle == "ttx-nontilting"
+    assert settings.motion is False

@@ -1,0 +1,79 @@
+"""The gateway between the protocol and the browsers, without a browser: vehicle states in
+over UDP become samples on the WebSocket; operator requests become OPERATOR_COMMAND
+packets, and bad ones an error naming the field with nothing sent."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+
+import pytest
+from tornado.websocket import websocket_connect
+
+from railride.gui.commands import Settings
+from railride.gui.gateway import Gateway
+from railride.realtime.link import Endpoint
+from railride.realtime.protocol import MsgType, Set, VehicleFlag, VehicleState
+
+SETTINGS = Settings(line="jungang", vehicle="ttx", strategy="precedence", motion=False,
+                    compensation=0.65)
+
+
+async def _replies(ws, wanted: str, timeout: float = 10.0) -> dict:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        text = await asyncio.wait_for(ws.read_message(), timeout)
+        message = json.loads(text)
+        if message["type"] == wanted:
+            return message
+    raise AssertionError(f"no {wanted!r} message")
+
+
+async def _scenario():
+    sim = Endpoint()  # stands for the dynamics server: sends states, receives commands
+    gateway = Gateway(SETTINGS, None, ("127.0.0.1", 0), [sim.address])
+    _, port = gateway.listen(("127.0.0.1", 0))
+    ws = await websocket_connect(f"ws://127.0.0.1:{port}/ws?kind=gui")
+    try:
+        hello = await _replies(ws, "hello")
+        assert hello["config"]["settings"]["line"] == "jungang"
+        assert hello["config"]["can_restart"] is False
+        flags = int(VehicleFlag.RUNNING | VehicleFlag.TILT_ENABLED | VehicleFlag.TCU_EXTERNAL)
+        for k in range(40):
+            state = VehicleState(s=100.0 + k, km=206.4, speed=31.9, track_accel=1.0,
+                                 seat_force=(0.0, -0.4, -9.81), flags=flags)
+            sim.send(state, [gateway.link.address], 0.005 * k)
+            await asyncio.sleep(0.005)
+        sample = (await _replies(ws, "sample"))["d"]
+        assert sample["v"] == pytest.approx(31.9) and sample["ay"] == pytest.approx(0.4)
+        assert sample["aq1"] == pytest.approx(0.35) and abs(sample["tw"] / 1e3 - time.time()) < 60
+
+        await ws.write_message(json.dumps({"type": "set", "speed_kmh": 90, "id": 1}))
+        reply = await _replies(ws, "ack")
+        assert reply["id"] == 1 and reply["settings"]["speed"] == pytest.approx(25.0)
+        await asyncio.sleep(0.2)
+        commands = [p.message for p in sim.poll() if p.header.type is MsgType.OPERATOR_COMMAND]
+        assert len(commands) == 1
+        assert commands[0].set == Set.SPEED and commands[0].speed_setpoint == pytest.approx(25.0)
+
+        for message, field in (({"type": "set", "speed_kmh": 500}, "speed_kmh"),
+                               ({"type": "set", "warp": 9}, "warp"),
+                               ({"type": "scenario", "strategy": "nulling"}, "strategy"),
+                               ({"type": "launch"}, "type")):
+            await ws.write_message(json.dumps({**message, "id": 2}))
+            reply = await _replies(ws, "error")
+            assert reply["field"] == field and reply["message"].startswith(f"{field}: ")
+            if field == "strategy":  # a restart this gateway cannot do
+                assert "railride simulator" in reply["message"]
+        await asyncio.sleep(0.2)
+        assert not [p for p in sim.poll() if p.header.type is MsgType.OPERATOR_COMMAND]
+        assert gateway.gateway_status()["errors"] == 4
+    finally:
+        ws.close()
+        gateway.close()
+        sim.close()
+
+
+def test_gateway_bridges_protocol_and_websocket():
+    asyncio.run(_scenario())
