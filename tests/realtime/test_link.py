@@ -6,7 +6,7 @@ import random
 import time
 
 from railride.realtime.link import Counters, Endpoint, SequenceTracker
-from railride.realtime.protocol import Header, MsgType, VehicleState, encode
+from railride.realtime.protocol import HEADER_SIZE, Header, MsgType, VehicleState, encode
 
 
 def _header(seq, session=1):
@@ -74,5 +74,20 @@ def test_slow_subscriber_gets_the_newest():
     assert rx.latest[MsgType.VEHICLE_STATE].message.s == 299.0
     rx.poll()  # nothing left queued: no backlog
     assert rx.counters.received == 300 and rx.poll() == []
+    tx.close()
+    rx.close()
+
+
+def test_datagram_written_in_place_is_sent_like_a_message():
+    tx, rx = Endpoint(), Endpoint()
+    message = VehicleState(s=12.5, speed=30.0, car_body=(0.01, 0.02, 0.0, 0.0, 0.0, 0.3), flags=5)
+    tx.send(message, [rx.address], 1.0)
+    payload = encode(message, 0, 0, 0, 0.0)[HEADER_SIZE:]
+    tx.datagram(MsgType.VEHICLE_STATE)[HEADER_SIZE:] = payload  # written in place
+    tx.send_datagram(MsgType.VEHICLE_STATE, [rx.address], 1.001)
+    first, second = rx.poll()
+    assert first.message == second.message == message
+    assert (second.header.seq, second.header.session) == (first.header.seq + 1, tx.session)
+    assert second.header.sim_time == 1.001 and tx.counters.by_type["sent_VEHICLE_STATE"] == 2
     tx.close()
     rx.close()

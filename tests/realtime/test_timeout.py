@@ -33,7 +33,7 @@ def test_tilt_returns_to_centre_rate_limited(car):
                 tcu.send(TiltCommand(echo_seq=packet.header.seq, active=1,
                                      echo_t_send_ns=packet.header.t_send_ns, angle=(angle, angle)),
                          [node.link.address], packet.header.sim_time)
-        references.append(car.servos[0].reference[0])
+        references.append(car.servo[2, 0])  # the rate-limited reference
         states += [p.message for p in view.poll() if p.header.type is MsgType.VEHICLE_STATE]
     step = car.spec.max_rate * car.dt
     assert max(abs(b - a) for a, b in zip(references, references[1:])) <= step * (1 + 1e-9)

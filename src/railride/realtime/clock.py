@@ -1,14 +1,21 @@
-"""Fixed-step pacing against the monotonic clock, with lateness and overrun statistics.
+"""Fixed-step pacing against the monotonic clock, step statistics, real-time scheduling.
 
-`Pacer.wait` sleeps until shortly before the next tick, then spins the last ``spin``
-seconds (a plain sleep oversleeps by tens of µs on Linux). Ticks are on a fixed grid
-t0 + k·period: a late step does not shift the ones after it, so the loop catches up by
-running steps back to back; after a stall longer than ``max_behind`` periods it rebases
-the grid (a "slip") rather than run a burst.
+`Pacer.wait` sleeps until ``spin`` before the next tick, then spins the rest (a sleep
+wakes tens of µs late, more on a loaded machine; the spin is kept short so that a
+process with real-time priority leaves the core to the others most of the period).
+Ticks are on a fixed grid t0 + k·period: a late step does not shift the ones after it,
+so the loop catches up by running steps back to back; after a stall longer than
+``max_behind`` periods it rebases the grid (a "slip") rather than run a burst.
+
+`realtime_scheduling` asks the kernel for SCHED_FIFO and locked memory and reports what
+it got; without the privilege the process runs as before.
 """
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import os
 import time
 from array import array
 
@@ -16,27 +23,43 @@ import numpy as np
 
 now_ns = time.monotonic_ns
 
+RT_PRIORITY = 50  # SCHED_FIFO priority of the dynamics server (1–99)
+TIMER_SLACK_NS = 1000  # timer slack for a process without real-time priority (default 50 µs)
+_MCL_CURRENT, _MCL_FUTURE = 1, 2
+_PR_SET_TIMERSLACK = 29
+
 
 class Pacer:
-    """Ticks every ``period`` (s) on the monotonic clock."""
+    """Ticks every ``period`` (s) on the monotonic clock; ``spin`` (s) before each tick it
+    stops sleeping and spins."""
 
     def __init__(self, period: float, spin: float = 0.0002, max_behind: int = 50):
         self.period_ns = int(round(period * 1e9))
         self.spin_ns = int(spin * 1e9)
         self.max_behind = max_behind
         self.slips = 0
+        self.overshoot = Durations()  # how late each sleep woke
+        self.early_ns = 0  # how long the last ``early`` work took
         self.restart()
 
     def restart(self) -> None:
         """Put the next tick at now."""
         self.next_ns = now_ns()
 
-    def wait(self) -> int:
-        """Block until the next tick; its lateness (ns) when it returns."""
+    def wait(self, early=None) -> int:
+        """Block until the next tick; its lateness (ns) when it returns. ``early()``, if
+        given, runs when the sleep ends, before the spin: work for the tick that can be
+        done ahead of it (its duration in `early_ns`)."""
         target = self.next_ns
-        remaining = target - now_ns()
-        if remaining > self.spin_ns:
-            time.sleep((remaining - self.spin_ns) / 1e9)
+        wake = target - self.spin_ns
+        remaining = wake - now_ns()
+        if remaining > 0:
+            time.sleep(remaining / 1e9)
+            self.overshoot.add(now_ns() - wake)
+        if early is not None:
+            t = now_ns()
+            early()
+            self.early_ns = now_ns() - t
         t = now_ns()
         while t < target:
             t = now_ns()
@@ -49,53 +72,147 @@ class Pacer:
         return late
 
 
+FINE_BINS = 10_000  # Durations: 1 µs bins from 0 to 10 ms …
+COARSE_BINS = 10_000  # … then 1 ms bins to 10 s, the last one holding all beyond
+
+
+class Durations:
+    """Durations (ns) counted in bounded memory (a run of hours keeps 160 kB): per µs
+    below 10 ms, per ms above; percentiles to that resolution (rounded down), the exact
+    maximum."""
+
+    def __init__(self):
+        self.counts = array("q", bytes(8 * (FINE_BINS + COARSE_BINS)))
+        self.n = self.max_ns = 0
+
+    def add(self, ns: int) -> None:
+        i = max(ns // 1000, 0)
+        if i >= FINE_BINS:
+            i = min(FINE_BINS + i // 1000 - FINE_BINS // 1000, FINE_BINS + COARSE_BINS - 1)
+        self.counts[i] += 1
+        self.n += 1
+        if ns > self.max_ns:
+            self.max_ns = ns
+
+    def _at(self, cumulative: np.ndarray, q: float) -> float:
+        """Lower edge (µs) of the bin where the share ``q`` of the durations is reached."""
+        i = int(np.searchsorted(cumulative, q * self.n))
+        return float(i) if i < FINE_BINS else float((i - FINE_BINS + FINE_BINS // 1000) * 1000)
+
+    def summary(self) -> dict:
+        """p50, p99, max (µs) and the count; empty if none."""
+        if not self.n:
+            return {}
+        cumulative = np.cumsum(np.frombuffer(self.counts, dtype=np.int64))
+        return {"p50": self._at(cumulative, 0.5), "p99": self._at(cumulative, 0.99),
+                "max": self.max_ns / 1e3, "n": self.n}
+
+
 class StepStats:
-    """Step compute time and lateness per step (ns), overruns, one-second maxima."""
+    """Step compute time and lateness (ns); overruns and deadline misses.
+
+    An overrun is a step that started a whole period late or more (SUBSYSTEM_STATUS
+    ``overruns``): a tick of the grid was missed. A deadline miss is a step that ended
+    after the next tick was due (lateness + compute > period), the stricter count. Both
+    are counted apart during the first ``warmup`` (s) of steps, which the percentiles
+    leave out."""
 
     def __init__(self, period: float, warmup: float = 1.0):
         self.period_ns = int(round(period * 1e9))
         self.warmup_steps = int(warmup / period)
-        self.compute = array("q")
-        self.lateness = array("q")
-        self.overruns = 0  # after warm-up: compute + lateness beyond one period
-        self.overruns_warmup = 0
-        self._window = int(1.0 / period)
-
-    def add(self, compute_ns: int, late_ns: int) -> None:
-        self.compute.append(compute_ns)
-        self.lateness.append(late_ns)
-        if compute_ns + late_ns > self.period_ns:
-            if len(self.compute) > self.warmup_steps:
-                self.overruns += 1
-            else:
-                self.overruns_warmup += 1
+        self.steps = 0
+        self.compute, self.lateness = Durations(), Durations()
+        self.overruns = self.overruns_warmup = 0
+        self.deadline_misses = self.deadline_misses_warmup = 0
+        window = int(1.0 / period)
+        self._recent = (array("q", bytes(8 * window)), array("q", bytes(8 * window)))
 
     @property
-    def steps(self) -> int:
-        return len(self.compute)
+    def warm(self) -> bool:
+        """Past the warm-up."""
+        return self.steps > self.warmup_steps
+
+    def add(self, compute_ns: int, late_ns: int) -> None:
+        recent_compute, recent_late = self._recent
+        i = self.steps % len(recent_compute)
+        recent_compute[i], recent_late[i] = compute_ns, late_ns
+        self.steps += 1
+        warm = self.warm
+        if warm:
+            self.compute.add(compute_ns)
+            self.lateness.add(late_ns)
+        if compute_ns + late_ns > self.period_ns:
+            if warm:
+                self.deadline_misses += 1
+            else:
+                self.deadline_misses_warmup += 1
+            if late_ns >= self.period_ns:
+                if warm:
+                    self.overruns += 1
+                else:
+                    self.overruns_warmup += 1
 
     def recent_max(self) -> tuple[float, float]:
         """Largest compute time and lateness (s) over the last second of steps."""
-        if not self.compute:
+        n = min(self.steps, len(self._recent[0]))
+        if not n:
             return 0.0, 0.0
-        return (max(self.compute[-self._window:]) / 1e9, max(self.lateness[-self._window:]) / 1e9)
+        return tuple(max(values[:n]) / 1e9 for values in self._recent)
 
     def summary(self) -> dict:
-        """Percentiles (µs) after warm-up, overrun counts."""
-        out = {"steps": self.steps, "overruns": self.overruns,
-               "overruns_warmup": self.overruns_warmup}
-        for name, values in (("compute", self.compute), ("lateness", self.lateness)):
-            data = np.frombuffer(values, dtype=np.int64)[self.warmup_steps:]
-            if data.size:
-                p50, p99 = np.percentile(data, [50, 99])
-                out[f"{name}_us"] = {"p50": p50 / 1e3, "p99": p99 / 1e3, "max": data.max() / 1e3}
-        return out
+        """Percentiles (µs) after warm-up, overrun and deadline-miss counts."""
+        return {"steps": self.steps, "overruns": self.overruns,
+                "overruns_warmup": self.overruns_warmup, "deadline_misses": self.deadline_misses,
+                "deadline_misses_warmup": self.deadline_misses_warmup,
+                "compute_us": self.compute.summary(), "lateness_us": self.lateness.summary()}
 
 
-def percentiles_us(samples_ns) -> dict:
-    """p50, p99 and max (µs) of a list of durations in ns; empty dict if none."""
-    data = np.asarray(samples_ns, dtype=float)
-    if not data.size:
-        return {}
-    p50, p99 = np.percentile(data, [50, 99])
-    return {"p50": p50 / 1e3, "p99": p99 / 1e3, "max": data.max() / 1e3, "n": int(data.size)}
+def _libc():
+    return ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
+
+
+def _lock_memory() -> str | None:
+    """mlockall(MCL_CURRENT | MCL_FUTURE); None if done, else the reason it was refused."""
+    libc = _libc()
+    try:
+        done = libc.mlockall(_MCL_CURRENT | _MCL_FUTURE) == 0
+    except AttributeError:
+        return "no mlockall"
+    return None if done else os.strerror(ctypes.get_errno())
+
+
+def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dict:
+    """Real-time scheduling for this process, as far as it is permitted: SCHED_FIFO at
+    ``priority`` and all memory locked (mlockall: no page faults in the loop). Timer
+    slack is cut to `TIMER_SLACK_NS` either way (it applies to SCHED_OTHER only). Returns
+    what was applied and, per refusal, the reason."""
+    try:
+        _libc().prctl(_PR_SET_TIMERSLACK, TIMER_SLACK_NS, 0, 0, 0)
+    except AttributeError:  # no prctl: not Linux
+        pass
+    applied = {"requested": enable, "policy": "SCHED_OTHER", "priority": 0,
+               "memory_locked": False, "refused": {}}
+    if not enable:
+        return applied
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        applied["policy"], applied["priority"] = "SCHED_FIFO", priority
+    except (OSError, AttributeError) as exc:  # EPERM without CAP_SYS_NICE; not on every OS
+        applied["refused"]["policy"] = str(exc)
+    refused = _lock_memory()
+    if refused is None:
+        applied["memory_locked"] = True
+    else:
+        applied["refused"]["mlockall"] = refused
+    return applied
+
+
+def describe_scheduling(applied: dict) -> str:
+    """One line for the log: the policy, the memory lock and what was refused."""
+    text = f"{applied['policy']}" + (f" priority {applied['priority']}" if applied["priority"] else "")
+    if not applied["requested"]:
+        text += " (real-time scheduling turned off)"
+    text += ", memory locked" if applied["memory_locked"] else ", memory not locked"
+    for what, why in applied["refused"].items():
+        text += f"; {what}: {why}"
+    return text

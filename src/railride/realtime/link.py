@@ -1,6 +1,8 @@
 """Non-blocking UDP endpoints speaking `railride.realtime.protocol`.
 
-One socket per node, bound to its receiving port, used to send as well. Each `poll`
+One socket per node, bound to its receiving port, used to send as well. A sender that
+runs at a fixed rate can write payloads in place into a datagram allocated once per type
+(`Endpoint.datagram`, `send_datagram`) instead of building message objects. Each `poll`
 drains everything the kernel holds, so a slow subscriber always gets the newest data
 (`latest`), never a backlog. The receive buffer is made large (``rcvbuf``, capped by the
 kernel's rmem_max): a full UDP buffer drops the *newest* datagrams, so it must hold what
@@ -22,11 +24,14 @@ from dataclasses import dataclass, field
 
 from railride.errors import InputError
 from railride.realtime.clock import now_ns
-from railride.realtime.protocol import MAX_DATAGRAM, Header, ProtocolError, decode, encode
+from railride.realtime.protocol import (HEADER, MAGIC, MAX_DATAGRAM, SIZES, VERSION, Header,
+                                        MsgType, ProtocolError, decode, encode)
 
 HALF = 1 << 31
 RCVBUF = 1 << 20  # bytes asked for the receive buffer
 SESSIONS_KEPT = 8  # sessions tracked per message type (a few peers, restarts)
+SENT = {t: f"sent_{t.name}" for t in MsgType}  # Counters.by_type keys
+RECEIVED = {t: f"recv_{t.name}" for t in MsgType}
 
 
 def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]:
@@ -118,16 +123,34 @@ class Endpoint:
         self.latest: dict = {}  # MsgType → newest Packet
         self.tap = tap  # callable(bytes, source, t_recv_ns): sees every datagram received
         self._seq: dict[int, int] = {}
+        self._datagrams = {t: bytearray(size) for t, size in SIZES.items()}
+
+    def _next_seq(self, mtype: MsgType) -> int:
+        """The seq for the next packet of ``mtype``, counted as sent."""
+        seq = self._seq.get(mtype, 0)
+        self._seq[mtype] = (seq + 1) & 0xFFFFFFFF
+        by_type = self.counters.by_type
+        by_type[SENT[mtype]] = by_type.get(SENT[mtype], 0) + 1
+        return seq
 
     def send(self, message, destinations, sim_time: float) -> None:
         """Send ``message`` to each (host, port); its type's next seq, stamped now."""
         mtype = message.TYPE
-        seq = self._seq.get(mtype, 0)
-        self._seq[mtype] = (seq + 1) & 0xFFFFFFFF
-        data = encode(message, seq, self.session, now_ns(), sim_time)
+        data = encode(message, self._next_seq(mtype), self.session, now_ns(), sim_time)
         self.send_raw(data, destinations)
-        self.counters.by_type[f"sent_{mtype.name}"] = self.counters.by_type.get(
-            f"sent_{mtype.name}", 0) + 1
+
+    def datagram(self, mtype: MsgType) -> bytearray:
+        """The datagram of ``mtype`` allocated once for `send_datagram`: write its payload
+        in place (after the header, in layout order)."""
+        return self._datagrams[mtype]
+
+    def send_datagram(self, mtype: MsgType, destinations, sim_time: float) -> None:
+        """As `send`, for the payload already in `datagram` (mtype): stamped and sent,
+        no message object, no new bytes."""
+        data = self._datagrams[mtype]
+        HEADER.pack_into(data, 0, MAGIC, VERSION, mtype, self._next_seq(mtype), self.session,
+                         now_ns(), sim_time)
+        self.send_raw(data, destinations)
 
     def send_raw(self, data: bytes, destinations) -> None:
         for dest in destinations:
@@ -161,7 +184,7 @@ class Endpoint:
             if not self.tracker.accept(header):
                 continue
             self.counters.received += 1
-            key = f"recv_{header.type.name}"
+            key = RECEIVED[header.type]
             self.counters.by_type[key] = self.counters.by_type.get(key, 0) + 1
             packet = Packet(header, message, source, t)
             self.latest[header.type] = packet

@@ -1,42 +1,57 @@
 """The dynamics server: the tilting car on its line in real time, at a fixed step.
 
 Each tick (`Pacer`, 1 kHz by default): drain the socket (operator commands, tilt
-commands), step the car, publish. VEHICLE_STATE goes to the subscribers at
-``state_rate``, TRACK_PREVIEW to the TCU and subscribers at ``preview_rate``, TCU_SENSOR
-to the TCU at ``sensor_rate``, SUBSYSTEM_STATUS twice a second. With an internal TCU the
-same reference TCU runs in this process instead.
+commands; in the pacer's spin time just before the tick), step the car, publish.
+VEHICLE_STATE goes to the subscribers at ``state_rate``, TRACK_PREVIEW to the TCU and
+subscribers at ``preview_rate`` (one tick after the others, so that its sends do not pile
+onto theirs), TCU_SENSOR to the TCU at ``sensor_rate``, SUBSYSTEM_STATUS twice a second.
+With an internal TCU the same reference TCU runs in this process instead. Payloads are
+written by compiled functions straight from the car's arrays into the link's datagrams,
+allocated once (`Endpoint.datagram`), each only on the ticks it is sent.
 
 Tilt commands older than ``timeout`` (s of simulation time) are not applied: the servos
 are sent to the centre (their rate limit makes the return rate-limited), the
 TCU_TIMEOUT flag is set and the event is counted and logged; the next fresh command
-clears it. Compute time (tick start to end of publishing), lateness and overruns are
-measured on every tick, published in the status and printed on exit.
+clears it. Compute time (the drain before the tick, then tick start to end of
+publishing), lateness, overruns and deadline misses (`railride.realtime.clock.StepStats`)
+are measured on every tick, published in the status and printed on exit.
+
+The loop runs with real-time scheduling when permitted (`realtime_scheduling`; off with
+``SimConfig.realtime``), and with the garbage collector frozen and off: the loop
+allocates next to nothing, and a collection would be a pause of its own.
 """
 
 from __future__ import annotations
 
+import gc
 import json
 import math
+import struct
 import sys
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from railride.model.assembly import GRAVITY
-from railride.realtime.car import RealtimeCar
-from railride.realtime.clock import Pacer, StepStats, now_ns, percentiles_us
+from railride.realtime.car import CANT, CURVATURE, GRADIENT, HEADING, RealtimeCar
+from railride.realtime.clock import (Durations, Pacer, StepStats, describe_scheduling, now_ns,
+                                     realtime_scheduling)
 from railride.realtime.link import Endpoint
-from railride.realtime.protocol import (PREVIEW_POINTS, Action, MsgType, RunState, Set,
-                                        Subsystem, SubsystemStatus, TcuSensor, TrackPreview,
-                                        VehicleFlag, VehicleState)
+from railride.realtime.protocol import (HEADER_SIZE, LAYOUTS, PREVIEW_POINTS, Action, MsgType,
+                                        RunState, Set, Subsystem, SubsystemStatus, TcuSensor,
+                                        VehicleFlag)
 
 PREVIEW_SPACING = 2.0  # m between TRACK_PREVIEW points
 STATUS_PERIOD = 0.5  # s
+FLAGS = struct.Struct("<I")  # VEHICLE_STATE.flags, after its float64 fields
+TRACK_COLS = np.array([CURVATURE, CANT, GRADIENT, HEADING])  # of RealtimeCar.track_row
 
 
 @dataclass
 class SimConfig:
-    """Rates (Hz), timeout (s), peers: lists of (host, port)."""
+    """Rates (Hz), timeout (s), peers: lists of (host, port); spin (s) before each tick;
+    real-time scheduling if permitted."""
 
     dt: float = 0.001
     state_rate: float = 200.0
@@ -47,10 +62,63 @@ class SimConfig:
     subscribers: list = field(default_factory=list)
     external_tcu: bool = True
     spin: float = 0.0002
+    realtime: bool = True
 
 
 def _every(rate: float, dt: float) -> int:
     return max(int(round(1.0 / (rate * dt))), 1)
+
+
+def _doubles(link: Endpoint, mtype: MsgType) -> np.ndarray:
+    """The float64 fields that lead the payload of ``link``'s datagram for ``mtype``, as a
+    writable array on its bytes."""
+    n = 0
+    for code, count, *_ in LAYOUTS[mtype].values():
+        if code != "d":
+            break
+        n += count
+    return np.frombuffer(link.datagram(mtype), "<f8", n, HEADER_SIZE)
+
+
+@numba.njit(cache=True)
+def _sensor_payload(s, v, x, y, frame, servo, rows, out):
+    """TCU_SENSOR payload into ``out`` from the car at ``s`` (m), ``v`` (m/s) and its
+    arrays. ``rows``: y rows of sensor_ay, floor_ay, car_roll, the bolster torques (−1:
+    none), x rows of the front bogie's yaw and roll rates and the car body's roll rate;
+    frame columns 0, 1 are the car body's and the front bogie's."""
+    out[0], out[1], out[2] = s, v, y[rows[0]]
+    out[3] = frame[2, 1] + x[rows[5]]
+    out[4] = frame[1, 1] + x[rows[6]]
+    out[5], out[6] = y[rows[1]], y[rows[2]]
+    out[7] = frame[1, 0] + x[rows[7]]
+    for j in range(2):
+        out[8 + j] = servo[0, j] if j < servo.shape[1] else 0.0
+        out[10 + j] = y[rows[3 + j]] if rows[3 + j] >= 0 else 0.0
+
+
+@numba.njit(cache=True)
+def _state_payload(s, v, a, x, y, frame, track_row, track_cols, servo, body_rows, seat_row,
+                   G, g, out):
+    """VEHICLE_STATE float64 fields into ``out``, but for ``km`` (out[1]), from the car at
+    ``s`` (m), ``v`` (m/s), ``a`` (m/s²) and its arrays. ``track_cols``: columns of the
+    curvature, cant, gradient and heading in ``track_row``; ``body_rows``: x rows of the
+    car body, front and rear bogie (y, roll, yaw, rates); ``seat_row``: y row of seat_ay;
+    ``G`` the rail spacing (m), ``g`` gravity (m/s²)."""
+    k, D = track_row[track_cols[0]], track_row[track_cols[1]]
+    grade, heading = track_row[track_cols[2]], track_row[track_cols[3]]
+    cant = math.asin(max(min(D / G, 1.0), -1.0))
+    out[0], out[2], out[3], out[4], out[5], out[6] = s, v, a, k, cant, frame[0, 0]
+    for b in range(3):
+        for i in range(6):
+            out[7 + 6 * b + i] = x[body_rows[b, i]]
+    for j in range(2):
+        out[25 + j] = servo[0, j] if j < servo.shape[1] else 0.0
+    roll = -cant + out[8]  # absolute: the track plane rolls by −φ_t
+    lateral = -v * v * k  # cab axes, y right: centripetal acceleration
+    out[27], out[28] = a + g * grade, -y[seat_row]  # seat specific force, cab axes
+    out[29] = -(lateral * math.sin(roll) + g * math.cos(roll))
+    out[30], out[31], out[32] = frame[1, 0] + out[11], 0.0, -(frame[2, 0] + out[12])  # p, q, r
+    out[33], out[34], out[35] = roll, math.atan(grade), -(heading + out[9])  # attitude
 
 
 class SimNode:
@@ -68,15 +136,38 @@ class SimNode:
         self.n_state = _every(config.state_rate, config.dt)
         self.n_sensor = _every(config.sensor_rate, config.dt)
         self.n_preview = _every(config.preview_rate, config.dt)
+        # the preview one tick after a sensor and state tick: fewer sends (each waking a
+        # peer, tens of µs) on one tick
+        self.preview_phase = 1 % self.n_preview
         self.command = (0.0, 0.0)
         self.command_time: float | None = None  # sim time of the last fresh command
         self.timed_out = True
         self.events = 0
-        self.latency: list[int] = []
+        self.latency = Durations()  # sensor packet sent → its tilt command received
+        self.drain = Durations()  # per step after warm-up, the socket drained before the tick
         self.s_start = car.s
         self.start_ns = now_ns()
         self._next_status = self.start_ns
         self._sensor_seq = 0
+        self._preview_to = [*config.tcu, *config.subscribers]
+        # payloads written in place in the link's datagrams
+        self._sensor_out = _doubles(link, MsgType.TCU_SENSOR)
+        self._state_out = _doubles(link, MsgType.VEHICLE_STATE)
+        self._flags_at = HEADER_SIZE + self._state_out.nbytes
+        preview = link.datagram(MsgType.TRACK_PREVIEW)
+        self._preview_head = np.frombuffer(preview, "<f8", 2, HEADER_SIZE)  # s0, ds
+        self._preview_out = np.frombuffer(preview, "<f4", 3 * PREVIEW_POINTS,
+                                          HEADER_SIZE + 16).reshape(3, PREVIEW_POINTS)
+        rows = car.output_rows
+        torques = car.torque_rows or [-1, -1]
+        self._sensor_rows = np.array([rows["sensor_ay"], rows["floor_ay"], rows["car_roll"],
+                                      *torques, car.body_rows["bogie_1"][5],
+                                      car.body_rows["bogie_1"][4], car.body_rows["car_body"][4]])
+        self._body_rows = np.array([car.body_rows[b] for b in ("car_body", "bogie_1", "bogie_2")])
+        self._write_sensor()  # compile or load the payload writers now, not in the loop
+        self._write_state()
+        self._write_preview()
+        self.scheduling: dict | None = None  # what `run` got from `realtime_scheduling`
 
     # ---- inputs --------------------------------------------------------------------
     def _operator(self, m) -> None:
@@ -86,6 +177,9 @@ class SimNode:
             self.running = False
         elif m.action == Action.PAUSE:
             self.paused = True
+        elif m.action == Action.RESET:
+            self.car.reset(self.s_start, 0.0)
+            self.running, self.paused, self.command_time = False, False, None
         if m.set & Set.SPEED and m.speed_setpoint >= 0.0:
             self.follow_line, self.car.target = False, m.speed_setpoint
         if m.set & Set.LINE_SPEED:
@@ -105,20 +199,21 @@ class SimNode:
                 self._operator(packet.message)
             elif packet.header.type is MsgType.TILT_COMMAND and self.external:
                 m = packet.message
-                self.latency.append(packet.t_recv_ns - m.echo_t_send_ns)
+                self.latency.add(packet.t_recv_ns - m.echo_t_send_ns)
                 self.command = m.angle if m.active else (0.0, 0.0)
                 self.command_time = self.car.t
 
     def _tilt(self) -> tuple:
         """The bolster commands to apply now; handles the timeout."""
-        fresh = self.command_time is not None and self.car.t - self.command_time <= self.config.timeout
+        t = self.car.t
+        fresh = self.command_time is not None and t - self.command_time <= self.config.timeout
         if fresh and self.timed_out:
             self.timed_out = False
-            self.log(f"sim: t={self.car.t:.3f} s tilt commands arriving")
+            self.log(f"sim: t={t:.3f} s tilt commands arriving")
         elif not fresh and not self.timed_out:
             self.timed_out = True
             self.events += 1
-            self.log(f"sim: t={self.car.t:.3f} s no tilt command for {self.config.timeout:g} s: "
+            self.log(f"sim: t={t:.3f} s no tilt command for {self.config.timeout:g} s: "
                      "tilt returning to centre")
         if not self.tilt_enabled or not fresh:
             return (0.0, 0.0)
@@ -126,69 +221,65 @@ class SimNode:
 
     # ---- one tick ------------------------------------------------------------------
     def tick(self) -> None:
+        """One fixed step: take what arrived, then `advance`."""
         self._receive()
-        car = self.car
+        self.advance()
+
+    def advance(self) -> None:
+        """Step the car (unless paused) and publish what is due."""
         if self.paused:
             return
-        if self.follow_line:
-            car.target = car.line_speed(car.s)
-        car.step(self._tilt(), stopped=not self.running)
+        car = self.car
+        car.step(self._tilt(), stopped=not self.running, follow_line=self.follow_line)
         self.k += 1
         if self.k % self.n_sensor == 0:
-            self._sensor()
+            self._send_sensor()
         if self.k % self.n_state == 0:
-            self.link.send(self.vehicle_state(), self.config.subscribers, car.t)
-        if self.k % self.n_preview == 0:
-            self.link.send(self.preview(), [*self.config.tcu, *self.config.subscribers], car.t)
+            self._write_state()
+            self.link.send_datagram(MsgType.VEHICLE_STATE, self.config.subscribers, car.t)
+        if self.k % self.n_preview == self.preview_phase:
+            self._write_preview()
+            self.link.send_datagram(MsgType.TRACK_PREVIEW, self._preview_to, car.t)
 
-    def _sensor(self) -> None:
+    def _write_sensor(self) -> None:
+        """The TCU_SENSOR payload, written into the link's datagram."""
         car = self.car
-        b1 = car.body("bogie_1")
-        c = car.body("car_body")
-        sensor = TcuSensor(s=car.s, speed=car.v, bogie_ay=car.output("sensor_ay"),
-                           bogie_yaw_rate=car.yaw_frame[1] + b1[5],
-                           bogie_roll_rate=car.omega_frame[1] + b1[4],
-                           body_ay=car.output("floor_ay"), body_roll=car.output("car_roll"),
-                           body_roll_rate=car.omega_frame[0] + c[4],
-                           bolster_angle=car.bolster_angles(), bolster_torque=car.bolster_torques())
+        _sensor_payload(car.s, car.v, car.x, car.y, car.frame, car.servo, self._sensor_rows,
+                        self._sensor_out)
+
+    def _send_sensor(self) -> None:
+        car, out = self.car, self._sensor_out
+        self._write_sensor()
         if self.external:
-            self.link.send(sensor, self.config.tcu, car.t)
+            self.link.send_datagram(MsgType.TCU_SENSOR, self.config.tcu, car.t)
         elif self.internal is not None:
+            values = out.tolist()
+            sensor = TcuSensor(*values[:8], tuple(values[8:10]), tuple(values[10:]))
             m = self.internal.command(sensor, self._sensor_seq, now_ns())
             self._sensor_seq += 1
             self.command = m.angle if m.active else (0.0, 0.0)
             self.command_time = car.t
 
-    def vehicle_state(self) -> VehicleState:
-        car = self.car
-        k, _k1, D, _d1, _d2, _v, grade, heading = (float(v) for v in car.track_row)
-        cant = math.asin(max(min(D / car.line.rail_spacing, 1.0), -1.0))
-        body = car.body("car_body")
-        roll = -cant + body[1]  # absolute: the track plane rolls by −φ_t
-        lateral = -car.v * car.v * k  # cab axes, y right: centripetal acceleration
-        seat_force = (car.a + GRAVITY * grade, -car.output("seat_ay"),
-                      -(lateral * math.sin(roll) + GRAVITY * math.cos(roll)))
-        seat_rate = (float(car.omega_frame[0]) + body[4], 0.0, -(float(car.yaw_frame[0]) + body[5]))
+    def _write_state(self) -> None:
+        """The VEHICLE_STATE payload, written into the link's datagram."""
+        car, out = self.car, self._state_out
+        _state_payload(car.s, car.v, car.a, car.x, car.y, car.frame, car.track_row, TRACK_COLS,
+                       car.servo, self._body_rows, car.output_rows["seat_ay"],
+                       car.line.rail_spacing, GRAVITY, out)
+        s = out[0]
+        out[1] = car.line.km(s)
         flags = ((VehicleFlag.RUNNING if self.running else 0) | (VehicleFlag.PAUSED if self.paused else 0)
                  | (VehicleFlag.TILT_ENABLED if self.tilt_enabled else 0)
                  | (VehicleFlag.TCU_EXTERNAL if self.external else 0)
                  | (VehicleFlag.TCU_TIMEOUT if self.timed_out else 0)
-                 | (VehicleFlag.END_OF_LINE if car.s >= car.s_end - 2.0 else 0))
-        return VehicleState(s=car.s, km=float(car.line.km(car.s)), speed=car.v, accel=car.a,
-                            curvature=k, cant_angle=cant, track_accel=float(car.a_t[0]),
-                            car_body=body, bogie_1=car.body("bogie_1"), bogie_2=car.body("bogie_2"),
-                            bolster=car.bolster_angles(), seat_force=seat_force,
-                            seat_rate=seat_rate,
-                            seat_attitude=(roll, math.atan(grade), -(heading + body[2])),
-                            flags=int(flags))
+                 | (VehicleFlag.END_OF_LINE if s >= car.s_end - 2.0 else 0))
+        FLAGS.pack_into(self.link.datagram(MsgType.VEHICLE_STATE), self._flags_at, flags)
 
-    def preview(self) -> TrackPreview:
-        car = self.car
-        s = car.s + PREVIEW_SPACING * np.arange(PREVIEW_POINTS)
-        rows = car.track.at(s)
-        cant = np.arcsin(np.clip(rows[:, 2] / car.line.rail_spacing, -1.0, 1.0))
-        return TrackPreview(s0=car.s, ds=PREVIEW_SPACING, curvature=tuple(rows[:, 0].tolist()),
-                            cant_angle=tuple(cant.tolist()), speed_limit=tuple(rows[:, 5].tolist()))
+    def _write_preview(self) -> None:
+        """The TRACK_PREVIEW payload, written into the link's datagram."""
+        s0 = self.car.s
+        self._preview_head[:] = (s0, PREVIEW_SPACING)
+        self.car.ahead(s0, PREVIEW_SPACING, self._preview_out)
 
     def status(self) -> None:
         t = now_ns()
@@ -203,34 +294,46 @@ class SimNode:
                                        overruns=self.stats.overruns, events=self.events,
                                        step_max=step_max, lateness_max=late_max,
                                        received=c.received, dropped=c.dropped, lost=c.lost),
-                       [*self.config.tcu, *self.config.subscribers], self.car.t)
+                       self._preview_to, self.car.t)
 
     # ---- the loop ------------------------------------------------------------------
     def run(self, duration: float | None) -> dict:
         """Paced loop until SIGINT or ``duration`` (s of wall time); returns the summary."""
+        self.scheduling = realtime_scheduling(self.config.realtime)
+        self.log(f"sim: scheduling {describe_scheduling(self.scheduling)}")
         pacer = Pacer(self.config.dt, self.config.spin)
-        self.start_ns = now_ns()
         n_max = None if duration is None else int(round(duration / self.config.dt))
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        self.start_ns = now_ns()
+        pacer.restart()
         try:
             while n_max is None or self.stats.steps < n_max:
-                late = pacer.wait()
+                late = pacer.wait(early=self._receive)  # the socket drained in the spin time
                 t0 = now_ns()
-                self.tick()
+                self.advance()
                 self.status()
-                self.stats.add(now_ns() - t0, late)
+                self.stats.add(now_ns() - t0 + pacer.early_ns, late)  # the drain counts too
+                if self.stats.warm:
+                    self.drain.add(pacer.early_ns)
         except KeyboardInterrupt:
             pass
         finally:
+            gc.enable()
             self.link.close()
-        return self.summary(pacer.slips)
+        return self.summary(pacer)
 
-    def summary(self, slips: int = 0) -> dict:
+    def summary(self, pacer: Pacer) -> dict:
         wall = (now_ns() - self.start_ns) / 1e9
         link = self.link.summary()
         rates = {k[5:]: v / wall for k, v in link.items() if k.startswith("sent_") and wall > 0}
         summary = {"s_start": self.s_start, "s_end": self.car.s, "speed": self.car.v,
                    "sim_time": self.car.t, "wall_time": wall, "timeouts": self.events,
-                   "slips": slips, "latency_us": percentiles_us(self.latency),
-                   "send_rates_hz": rates, **self.stats.summary(), **link}
+                   "slips": pacer.slips, "scheduling": self.scheduling,
+                   "sleep_overshoot_us": pacer.overshoot.summary(),
+                   "drain_us": self.drain.summary(), "latency_us": self.latency.summary(),
+                   "send_rates_hz": rates,
+                   **self.stats.summary(), **link}
         print("summary sim " + json.dumps(summary), flush=True)
         return summary

@@ -5,12 +5,16 @@ It answers every TCU_SENSOR packet with a TILT_COMMAND (echoing the sensor packe
 and send time), steps its controller once per packet at the sensor period, reads the
 track ahead from TRACK_PREVIEW for the "preview" strategy, and obeys OPERATOR_COMMAND
 (tilt on/off, compensation ratio). It paces itself on its input: it sleeps in `select`
-until a packet arrives.
+until a packet arrives. It asks for real-time scheduling as the dynamics server does, one
+priority below it (`TCU_PRIORITY`), and freezes the objects of its start-up out of the
+garbage collector's reach (collections stay short; the controller's code in the loop may
+make cycles, so the collector stays on).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import gc
 import json
 import math
 import sys
@@ -19,7 +23,8 @@ import numpy as np
 
 from railride.control.tilt import TiltController, TiltSettings
 from railride.model.assembly import GRAVITY, assemble
-from railride.realtime.clock import now_ns, percentiles_us
+from railride.realtime.clock import (RT_PRIORITY, Durations, describe_scheduling, now_ns,
+                                     realtime_scheduling)
 from railride.realtime.link import Endpoint
 from railride.realtime.protocol import (Action, MsgType, OperatorCommand, RunState, Set,
                                         Subsystem, SubsystemStatus, TcuSensor, TiltCommand,
@@ -29,6 +34,7 @@ from railride.scenario.curving import outputs_for
 from railride.vehicles import load
 
 STATUS_PERIOD = 0.5  # s between SUBSYSTEM_STATUS heartbeats
+TCU_PRIORITY = RT_PRIORITY - 10  # SCHED_FIFO: below the dynamics server, above the rest
 
 
 class ReferenceTcu:
@@ -39,8 +45,12 @@ class ReferenceTcu:
         self.dt, self.preview_s = dt, preview_s
         self.enabled = True
         self.preview: TrackPreview | None = None
+        self.command(TcuSensor(), 0, 0)  # compile or load the controller now, not on a packet
+        self.controller.reset()
 
     def operator(self, command: OperatorCommand) -> None:
+        if command.action == Action.RESET:
+            self.controller.reset()
         if command.set & Set.TILT:
             self.enabled = bool(command.tilt_enabled)
         if command.set & Set.COMPENSATION and 0.0 <= command.compensation <= 1.0:
@@ -72,14 +82,19 @@ class ReferenceTcu:
 
 
 def run_tcu(tcu: ReferenceTcu, bind, sim, monitors, duration: float | None,
-            log=lambda text: print(text, file=sys.stderr)) -> dict:
-    """Serve until SIGINT or ``duration`` (s); returns the summary it prints."""
+            log=lambda text: print(text, file=sys.stderr), realtime: bool = True) -> dict:
+    """Serve until SIGINT or ``duration`` (s); returns the summary it prints.
+    ``realtime``: ask for real-time scheduling (`realtime_scheduling`)."""
     link = Endpoint(bind)
     log(f"tcu: listening on {link.address[0]}:{link.address[1]}, commands to "
         f"{sim[0]}:{sim[1]}, strategy {tcu.controller.settings.strategy}")
+    scheduling = realtime_scheduling(realtime, TCU_PRIORITY)
+    log(f"tcu: scheduling {describe_scheduling(scheduling)}")
     start = now_ns()
     end = start + int(duration * 1e9) if duration is not None else None
-    next_status, handled, sim_time, service = start, 0, 0.0, []
+    next_status, handled, sim_time, service = start, 0, 0.0, Durations()
+    gc.collect()
+    gc.freeze()
     try:
         while end is None or now_ns() < end:
             link.wait_readable(0.05)
@@ -95,7 +110,7 @@ def run_tcu(tcu: ReferenceTcu, bind, sim, monitors, duration: float | None,
                 sim_time = sensor.header.sim_time
                 command = tcu.command(sensor.message, sensor.header.seq, sensor.header.t_send_ns)
                 link.send(command, [sim, *monitors], sim_time)
-                service.append(now_ns() - sensor.t_recv_ns)
+                service.add(now_ns() - sensor.t_recv_ns)
                 handled += 1
             t = now_ns()
             if t >= next_status:
@@ -109,7 +124,8 @@ def run_tcu(tcu: ReferenceTcu, bind, sim, monitors, duration: float | None,
         pass
     finally:
         link.close()
-    summary = {"commands": handled, "service_us": percentiles_us(service), **link.summary()}
+    summary = {"commands": handled, "service_us": service.summary(),
+               "scheduling": scheduling, **link.summary()}
     print("summary tcu " + json.dumps(summary), flush=True)
     return summary
 

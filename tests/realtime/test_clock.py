@@ -1,0 +1,74 @@
+"""Step statistics count what the protocol documents; real-time scheduling reports what it
+got and falls back without the privilege (no timing assertions)."""
+
+from __future__ import annotations
+
+import os
+
+from railride.realtime import clock
+import numpy as np
+
+from railride.realtime.clock import (Durations, Pacer, StepStats, describe_scheduling,
+                                     realtime_scheduling)
+
+MS = 1_000_000  # ns
+
+
+def test_overruns_are_steps_started_a_whole_period_late():
+    stats = StepStats(0.001, warmup=0.002)  # two warm-up steps
+    for compute, late in [(0, 2 * MS),  # warm-up: overrun and deadline miss
+                          (900_000, 200_000),  # warm-up: deadline miss only
+                          (100_000, 0), (0, MS - 1),  # neither
+                          (600_000, 500_000),  # deadline miss, started in time
+                          (50_000, MS), (50_000, 3 * MS)]:  # overruns (and deadline misses)
+        stats.add(compute, late)
+    s = stats.summary()
+    assert (s["overruns_warmup"], s["deadline_misses_warmup"]) == (1, 2)
+    assert (s["overruns"], s["deadline_misses"]) == (2, 3)
+    assert s["steps"] == 7 and s["lateness_us"]["max"] == 3000.0  # µs
+    assert s["compute_us"]["n"] == 5  # the warm-up left out
+    assert stats.recent_max() == (0.9e-3, 3e-3)  # s, over the last second: all seven
+
+
+def test_durations_percentiles_to_the_bin():
+    rng = np.random.default_rng(4)
+    ns = np.concatenate([rng.integers(0, 10_000_000, 5000),  # below 10 ms: 1 µs bins
+                         rng.integers(10_000_000, 2_000_000_000, 100)])  # 1 ms bins
+    durations = Durations()
+    for value in ns.tolist():
+        durations.add(value)
+    s = durations.summary()
+    for q, key, resolution in ((50, "p50", 1.0), (99, "p99", 1000.0)):
+        exact = np.percentile(ns, q, method="inverted_cdf") / 1e3  # µs
+        assert exact - resolution <= s[key] <= exact
+    assert s["max"] == ns.max() / 1e3 and s["n"] == ns.size
+    assert Durations().summary() == {}
+
+
+def test_pacer_runs_early_work_before_each_tick():
+    pacer, calls = Pacer(0.001), []
+    for _ in range(5):
+        pacer.wait(early=lambda: calls.append(clock.now_ns()))
+    assert len(calls) == 5 and pacer.slips == 0
+    assert pacer.overshoot.n <= 5 and pacer.early_ns > 0
+
+
+def test_scheduling_turned_off_keeps_the_process_as_it_is():
+    policy = os.sched_getscheduler(0)
+    applied = realtime_scheduling(enable=False)
+    assert applied["policy"] == "SCHED_OTHER" and not applied["memory_locked"]
+    assert os.sched_getscheduler(0) == policy
+    assert "turned off" in describe_scheduling(applied)
+
+
+def test_scheduling_falls_back_without_the_privilege(monkeypatch):
+    def refuse(*args):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    monkeypatch.setattr(clock, "_lock_memory", lambda: "Cannot allocate memory")
+    applied = realtime_scheduling()
+    assert applied["policy"] == "SCHED_OTHER" and not applied["memory_locked"]
+    assert set(applied["refused"]) == {"policy", "mlockall"}
+    text = describe_scheduling(applied)
+    assert "Operation not permitted" in text and "Cannot allocate memory" in text
