@@ -8,13 +8,14 @@ import os
 import re
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
+
+from railride.realtime.link import free_port_block
 
 HERE = Path(__file__).parent
 ARTIFACTS = HERE / "artifacts"
@@ -25,30 +26,6 @@ CHROME_FLAGS = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
                 "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
                 "--disable-backgrounding-occluded-windows", "--window-size=1500,1100"]
 URL = re.compile(r"gui: operator GUI at (http://\S+/) ")
-
-
-def consecutive_udp_ports(n: int) -> int:
-    """A base port with n consecutive UDP ports free on 127.0.0.1 just now."""
-    for _ in range(50):
-        probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        probe.bind(("127.0.0.1", 0))
-        base = probe.getsockname()[1]
-        probe.close()
-        if base + n > 65535:
-            continue
-        socks = []
-        try:
-            for p in range(base, base + n):
-                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                socks.append(s)
-                s.bind(("127.0.0.1", p))
-            return base
-        except OSError:
-            continue
-        finally:
-            for s in socks:
-                s.close()
-    raise RuntimeError("no consecutive free UDP ports")
 
 
 def _children(pid: int) -> list[int]:
@@ -69,7 +46,7 @@ class Simulator:
     """`railride simulator` on a free base port with the GUI on a free HTTP port."""
 
     def __init__(self, scenario: Path, logs: Path, duration: float = 400.0):
-        self.base = consecutive_udp_ports(6)
+        self.base = free_port_block(6)
         self.stderr_path = logs / "simulator.stderr"
         self.stdout_path = logs / "simulator.stdout"
         self.proc = subprocess.Popen(

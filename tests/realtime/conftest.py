@@ -9,6 +9,8 @@ import sys
 
 import pytest
 
+from railride.realtime.link import free_port_block
+
 
 def free_ports(n: int) -> list[int]:
     """n UDP ports free on 127.0.0.1 just now (held together so they differ)."""
@@ -23,23 +25,7 @@ def free_ports(n: int) -> list[int]:
 
 def consecutive_ports(n: int) -> int:
     """A base port with n consecutive free UDP ports above it."""
-    for _ in range(50):
-        base = free_ports(1)[0]
-        if base + n > 65535:
-            continue
-        socks = []
-        try:
-            for p in range(base, base + n):
-                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                socks.append(s)
-                s.bind(("127.0.0.1", p))
-            return base
-        except OSError:
-            continue
-        finally:
-            for s in socks:
-                s.close()
-    raise RuntimeError("no consecutive free ports")
+    return free_port_block(n)
 
 
 def railride(*args: str) -> subprocess.Popen:

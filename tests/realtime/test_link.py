@@ -91,3 +91,19 @@ def test_datagram_written_in_place_is_sent_like_a_message():
     assert second.header.sim_time == 1.001 and tx.counters.by_type["sent_VEHICLE_STATE"] == 2
     tx.close()
     rx.close()
+
+
+def test_free_port_block_gives_consecutive_bindable_ports():
+    import socket
+
+    from railride.realtime.link import free_port_block
+
+    base = free_port_block(6)
+    socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(6)]
+    try:
+        for i, s in enumerate(socks):
+            s.bind(("127.0.0.1", base + i))  # raises if any of the six is taken
+        assert [s.getsockname()[1] for s in socks] == list(range(base, base + 6))
+    finally:
+        for s in socks:
+            s.close()

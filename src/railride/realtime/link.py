@@ -46,6 +46,29 @@ def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]
     return (host or default_host, number)
 
 
+def free_port_block(n: int, host: str = "127.0.0.1") -> int:
+    """The first of ``n`` consecutive UDP ports free on ``host`` just now (e.g. a
+    ``--base-port`` for a second simulator beside a running one)."""
+    for _ in range(50):
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+            probe.bind((host, 0))
+            base = probe.getsockname()[1]
+        if base + n > 65535:
+            continue
+        socks = []
+        try:
+            for port in range(base, base + n):
+                socks.append(socket.socket(socket.AF_INET, socket.SOCK_DGRAM))
+                socks[-1].bind((host, port))
+            return base
+        except OSError:
+            continue
+        finally:
+            for sock in socks:
+                sock.close()
+    raise OSError(f"no {n} consecutive free UDP ports on {host}")
+
+
 @dataclass
 class Counters:
     received: int = 0
