@@ -193,5 +193,9 @@ def test_scenario_change_restarts_the_processes(gui, simulator):
     settings = gui.execute_script("return document.getElementById('strategy').value")
     assert settings == "nulling"
     wait_for(gui, "!document.querySelector('[data-subsystem=\"motion base\"] .dot.alive')", 20)
-    assert "strategy nulling" in simulator.log()
+    end = time.monotonic() + 60.0  # the new TCU logs its strategy once it has loaded its code
+    while time.monotonic() < end and not ("strategy nulling" in simulator.log()
+                                          and "restarting on" in simulator.log()):
+        time.sleep(0.5)
     assert "restarting on" in simulator.log()
+    assert "strategy nulling" in simulator.log()

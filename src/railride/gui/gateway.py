@@ -323,7 +323,7 @@ class Gateway:
             (r"/api/status", _Json, {"get": lambda: json.dumps(self.status())}),
             (r"/ws", _Socket, {"gateway": self}),
             (r"/static/(.*)", tornado.web.StaticFileHandler, {"path": str(STATIC)}),
-        ], websocket_ping_interval=5, websocket_ping_timeout=15, compress_response=True)
+        ], websocket_ping_interval=5, websocket_ping_timeout=5, compress_response=True)
 
     def listen(self, http, fallback: bool = False) -> tuple[str, int]:
         """Bind HTTP on ``http`` (host, port; port 0 for any; see `serve_http` for
