@@ -89,6 +89,7 @@ class ReferenceCar:
         self.integral, self.previous = np.zeros(len(bodies)), None
         self.u = np.zeros(len(self.inputs))
         self._inputs()
+        self.previous = None  # the first step is at the same instant: nothing to integrate
         self.sim = Simulation(car.plant)
         self.sim.reset(car.plant.equilibrium(self.u), u0=self.u)
 
@@ -172,3 +173,21 @@ def test_steps_equal_the_reference_car(car):
     if car.tilting:
         assert np.abs(want[:, -2:]).max() > math.radians(1.0)  # the bolsters tilted
         assert car.servo_hits[:, :2].all()  # with the angle and rate limits acting
+
+
+def test_frame_velocity_integrates_a_t_from_the_start(car):
+    """Started in the middle of the 400 m curve (a_t constant, ω = 0): the car body's
+    lateral frame velocity is 0 at the start and grows by a_t·dt per step (trapezoid on a
+    constant), so the first step adds nothing."""
+    line = car.line
+    curve = max(line.curves(), key=lambda c: c.ecc - c.bcc)
+    car.reset(0.5 * (curve.bcc + curve.ecc), 20.0)
+    column = car.plant.system.inputs.index("v:car_body.y")
+    values = []
+    for _ in range(4):
+        car.step((0.0, 0.0), stopped=False)
+        values.append(car.u[column])
+    a_t = car.u[car.plant.system.inputs.index("vdot:car_body.y")]
+    assert abs(a_t) > 0.1  # in the curve
+    assert values[0] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(np.diff(values), a_t * car.dt, rtol=2e-3)

@@ -322,6 +322,7 @@ class RealtimeCar:
         self.servo[:] = 0.0
         self.servo_hits[:] = 0
         _inputs(*self._input_args)
+        self.state[INTEGRATING] = 0.0  # the first step is at this same instant: no interval yet
         x0 = self.plant.equilibrium(self.u)  # at rest on the rails
         self.xi[:] = self.plant.shifted(x0, self.u)
         self.x[:] = x0
