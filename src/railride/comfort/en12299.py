@@ -14,6 +14,7 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from scipy.signal import butter, sosfiltfilt
 
 from railride.comfort.weighting import apply_weighting
 from railride.errors import InputError
@@ -208,7 +209,8 @@ def p_ct(lateral_acceleration: float, lateral_jerk: float, roll_velocity: float,
 
     P_CT = max(A·ÿ + B·y⃛ − C, 0) + D·φ̇^E with ÿ the maximum lateral carbody acceleration
     (m/s²), y⃛ the maximum lateral jerk (m/s³) and φ̇ the maximum roll velocity (°/s) over the
-    transition. The evaluation windows and filters are the caller's; they are not encoded.
+    transition. The caller picks the window (`P_CT_MARGIN` around the transition is this
+    package's [R]) and gives the jerk (e.g. `p_ct_jerk`).
     `standing_b` overrides the standing B (20.34 by default; 20.64 is the other recalled value).
     """
     if posture not in P_CT_CONSTANTS:
@@ -227,6 +229,22 @@ def p_ct(lateral_acceleration: float, lateral_jerk: float, roll_velocity: float,
              + c["D"] * float(roll_velocity) ** c["E"])
     return ComfortIndex(f"P_CT ({posture})", [float(value)], {}, None, 0,
                         _flags("p_ct") + [f"constants used: {c}"])
+
+
+P_CT_JERK_FILTER_HZ = 2.0  # Hz, low-pass of the lateral acceleration before its jerk [R]
+P_CT_MARGIN = 50.0  # m of track before a transition's start and after its end, its window [R]
+
+
+def p_ct_lowpass(acceleration: np.ndarray, fs: float) -> np.ndarray:
+    """The lateral acceleration (m/s²) sampled at ``fs`` (Hz) low-passed for P_CT: second-order
+    Butterworth at `P_CT_JERK_FILTER_HZ` (at most 0.4·fs), forwards and backwards (no lag)."""
+    sos = butter(2, min(P_CT_JERK_FILTER_HZ, 0.4 * fs), fs=fs, output="sos")
+    return sosfiltfilt(sos, acceleration)
+
+
+def p_ct_jerk(acceleration: np.ndarray, fs: float) -> np.ndarray:
+    """Lateral jerk (m/s³) for P_CT: the derivative of `p_ct_lowpass`."""
+    return np.gradient(p_ct_lowpass(acceleration, fs), 1.0 / fs)
 
 
 def p_de(peak_to_peak: float, mean_max: float, posture: str = "standing") -> ComfortIndex:

@@ -12,16 +12,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.signal import butter, sosfiltfilt
 
-from railride.comfort.en12299 import p_ct
+from railride.comfort.en12299 import P_CT_MARGIN, p_ct, p_ct_jerk
 from railride.comfort.weighting import WeightingFilter
 
 CC_WINDOW = 5.0  # s, EN 12299 Cc
 RATE_SAMPLES = 20  # samples used to estimate the stream's rate
 CC_UPDATE = 0.2  # s of samples gathered before Cc is computed again (a filter call costs ~0.3 ms)
-PCT_MARGIN = 50.0  # m of track before and after a transition in its P_CT window
-JERK_FILTER_HZ = 2.0  # low-pass before differentiating (as the curving report)
 KEEP_S = 120.0  # s of raw samples kept for P_CT windows
 
 
@@ -73,9 +70,9 @@ class RunningComfort:
 
 
 class TransitionComfort:
-    """P_CT (standing, %) of each curve transition once the car is `PCT_MARGIN` past its
+    """P_CT (standing, %) of each curve transition once the car is `P_CT_MARGIN` past its
     end: the largest |lateral acceleration|, |jerk| (of the acceleration low-passed at
-    2 Hz) and |roll rate| (°/s) from `PCT_MARGIN` before its start to `PCT_MARGIN` after
+    2 Hz) and |roll rate| (°/s) from `P_CT_MARGIN` before its start to `P_CT_MARGIN` after
     its end. A transition whose window was not seen from its beginning is skipped."""
 
     def __init__(self, transitions: list[dict], start_km: float):
@@ -98,7 +95,7 @@ class TransitionComfort:
         """The transitions completed since the last call, with their P_CT."""
         new = []
         for i, tr in enumerate(self.transitions):
-            if i in self._done or s_now < tr["end"] + PCT_MARGIN:
+            if i in self._done or s_now < tr["end"] + P_CT_MARGIN:
                 continue
             self._done.add(i)
             result = self._evaluate(tr)
@@ -112,15 +109,14 @@ class TransitionComfort:
             return None
         data = np.array(self._data)
         t, s = data[:, 0], data[:, 1]
-        inside = (s >= tr["start"] - PCT_MARGIN) & (s <= tr["end"] + PCT_MARGIN)
-        if inside.sum() < 16 or s[inside].min() > tr["start"] - PCT_MARGIN + 5.0:
+        inside = (s >= tr["start"] - P_CT_MARGIN) & (s <= tr["end"] + P_CT_MARGIN)
+        if inside.sum() < 16 or s[inside].min() > tr["start"] - P_CT_MARGIN + 5.0:
             return None
         dt = float(np.median(np.diff(t[inside])))
         if not dt > 0:
             return None
         ay, rr = data[inside, 2], np.degrees(data[inside, 3])
-        smooth = sosfiltfilt(butter(2, min(JERK_FILTER_HZ, 0.4 / dt), fs=1.0 / dt, output="sos"), ay)
-        jerk = np.gradient(smooth, dt)
+        jerk = p_ct_jerk(ay, 1.0 / dt)
         a_max, j_max, r_max = (float(np.abs(v).max()) for v in (ay, jerk, rr))
         value = p_ct(a_max, j_max, r_max).values[0]
         return {"curve": tr["curve"], "which": tr["which"],

@@ -4,8 +4,8 @@ the ideal tilt, lateral Sperling on straight track; summary.json, timeseries.nc,
 Per curve (car centre from BTC − 50 m to ETC + 50 m): floor lateral specific force steady
 (mean over the middle half of the circular part) and peak; largest tilt (bolster) angle;
 largest absolute roll rate of the car body (track roll rate + roll relative to the track);
-largest lateral jerk of the floor value low-passed at 2 Hz [R: the EN 12299 P_CT filter
-and windows are not encoded in `comfort.en12299.p_ct`]; P_CT (standing) from those maxima,
+largest lateral jerk of the floor value low-passed at 2 Hz (`comfort.en12299.p_ct_jerk`;
+the filter and the 50 m window are reconstructed [R]); P_CT (standing) from those maxima,
 constants unverified (flagged). Ideal: floor (1 − C)·a_t without lag, body roll following
 −C·a_t/g + track roll.
 """
@@ -17,21 +17,15 @@ from pathlib import Path
 
 import numpy as np
 from rich.table import Table
-from scipy.signal import butter, sosfiltfilt
 
-from railride.comfort.en12299 import p_ct
+from railride.comfort.en12299 import P_CT_MARGIN, p_ct, p_ct_jerk, p_ct_lowpass
 from railride.files import staged_folder
 from railride.comfort.sperling import wz_lines_weighted
 from railride.model.assembly import GRAVITY
 
 TABLE_6 = {"non-tilting (formula)": 1.96, "tilting": 0.93, "non-tilting (simulated)": 2.0}
-MARGIN = 50.0  # m before BTC and after ETC
-JERK_FILTER_HZ = 2.0  # [R]
+MARGIN = P_CT_MARGIN  # m before BTC and after ETC, for every per-curve figure
 STRAIGHT_MIN_S = 10.0  # s of straight track needed for the Sperling value
-
-
-def _lowpass(x, fs):
-    return sosfiltfilt(butter(2, JERK_FILTER_HZ, fs=fs, output="sos"), x)
 
 
 def curve_rows(result, run) -> list[dict]:
@@ -39,7 +33,7 @@ def curve_rows(result, run) -> list[dict]:
     fs = 1.0 / result.scenario.dt
     s, o = result.s_car, run.outputs
     floor = o["floor_ay"]
-    jerk = np.gradient(_lowpass(floor, fs), 1.0 / fs)
+    jerk = p_ct_jerk(floor, fs)
     roll_rate = np.degrees(result.cant_rate + o["car_roll_rate"])
     rows = []
     for number, c in enumerate(result.line.curves(), 1):
@@ -68,7 +62,7 @@ def assessment(result, run) -> dict:
     inside = np.zeros(s.size, bool)
     for curve in result.line.curves():
         inside |= (s >= curve.btc - MARGIN) & (s <= curve.etc + MARGIN)
-    floor = _lowpass(o["floor_ay"], fs)
+    floor = p_ct_lowpass(o["floor_ay"], fs)
     ideal = (1.0 - c) * result.a_track if result.tilting else (1.0 + result.suspension_roll) * result.a_track
     ideal_roll = np.gradient(-c * result.a_track / GRAVITY, 1.0 / fs) + result.cant_rate
     roll = result.cant_rate + o["car_roll_rate"]
