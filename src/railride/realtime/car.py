@@ -250,9 +250,9 @@ class RealtimeCar:
         speed = line.speed(s)
         speed = np.where(np.isfinite(speed), speed, np.nanmax(speed) if np.isfinite(speed).any()
                          else 0.0)
-        self.track = np.column_stack([line.curvature(s), line.curvature_rate(s), line.cant(s),
-                                      line.cant_rate(s), line.cant_rate2(s), speed,
-                                      line.gradient(s), line.heading(s)])
+        st = line.evaluate(s)
+        self.track = np.column_stack([st.curvature, st.curvature_rate, st.cant, st.cant_rate,
+                                      st.cant_rate2, speed, st.gradient, st.heading])
 
     def _build_rails(self, model, inputs, scenario) -> None:
         """Wheelset inputs as (value, slope) = table row · coefficients, per rail channel.
@@ -270,13 +270,10 @@ class RealtimeCar:
                          components=("vertical", "alignment", "cross_level"),
                          wavelength_min=i.wavelength_min, wavelength_max=i.wavelength_max)
         s = np.arange(-MARGIN, line.length + MARGIN + GRID, GRID)
-        al1 = irr.component_slope("alignment", s)
-        self.rails = np.column_stack([irr.component("alignment", s), al1,
-                                      irr.component("vertical", s),
-                                      irr.component_slope("vertical", s),
-                                      irr.component("cross_level", s),
-                                      irr.component_slope("cross_level", s),
-                                      np.gradient(al1, GRID)])
+        pairs = [irr.component_and_slope(name, s)
+                 for name in ("alignment", "vertical", "cross_level")]
+        self.rails = np.column_stack([*(c for pair in pairs for c in pair),
+                                      np.gradient(pairs[0][1], GRID)])
         d1 = next(abs(e.b.at[1]) for e in model.description.elements
                   if e.group == "primary vertical")
         G = line.rail_spacing
