@@ -34,6 +34,7 @@ from railride.model.assembly import GRAVITY, assemble
 from railride.model.checks import check
 from railride.model.outputs import Output
 from railride.scenario.curving import FLOOR_HEIGHT, CurvingScenario, gains, outputs_for
+from railride.track.frame import frame_motion
 from railride.track.irregularities import synthesise
 from railride.track.linefile import resolve_line
 from railride.vehicles import load
@@ -80,13 +81,8 @@ def _inputs(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rai
         _row(track, s + bodies[0, j], row)
         k, k1, D, D1, D2 = (row[CURVATURE], row[CURVATURE_RATE], row[CANT], row[CANT_RATE],
                             row[CANT_RATE2])
-        phi = math.asin(D / G)  # |D| < G: checked by the line
-        c, sn = math.cos(phi), math.sin(phi)
-        p1 = D1 / (G * c)
-        p2 = D2 / (G * c) + D1 * D1 * sn / (G * G * c ** 3)
-        a_t = v * v * k * c - g * sn
-        a_t_rate = v * (v * v * (k1 * c - k * sn * p1) - g * c * p1) + 2 * v * a * k * c
-        omega, alpha = -v * p1, -v * v * p2 - a * p1
+        # |D| < G: checked by the line
+        a_t, a_t_rate, omega, alpha, yaw, yaw_rate = frame_motion(v, a, k, k1, D, D1, D2, G, g)
         if integrating:
             integral[j] += (dt / 2 * (previous[0, j] + a_t)
                             + dt ** 2 / 12 * (previous[1, j] - a_t_rate))
@@ -94,8 +90,8 @@ def _inputs(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rai
         h = bodies[1, j]
         u[frame_cols[0, j]], u[frame_cols[1, j]] = integral[j] - h * omega, a_t - h * alpha
         u[frame_cols[2, j]], u[frame_cols[3, j]] = omega, alpha
-        u[frame_cols[4, j]], u[frame_cols[5, j]] = v * k, a * k + v * v * k1
-        frame[0, j], frame[1, j], frame[2, j] = a_t, omega, v * k
+        u[frame_cols[4, j]], u[frame_cols[5, j]] = yaw, yaw_rate
+        frame[0, j], frame[1, j], frame[2, j] = a_t, omega, yaw
         if j == 0:
             track_row[:] = row
     state[INTEGRATING] = 1.0

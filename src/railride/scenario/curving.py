@@ -2,8 +2,8 @@
 body in the track-following frame at its own position, wheelsets on the irregularities,
 with or without tilt control.
 
-Inputs per body j at s_j = s_car + x_j (signs of docs/track.md; φ_t the cant angle, the
-track plane rolls by −φ_t about +x; h_j the body's CG height above rail):
+Inputs per body j at s_j = s_car + x_j (signs of docs/track.md; the frame's a_t, ω, α
+and yaw rate from `railride.track.frame`; h_j the body's CG height above rail):
 
     lateral:  rate a_t − h_j·α,  value ∫a_t dt − h_j·ω     a_t = v²κ·cos φ_t − g·sin φ_t
     roll:     rate α = −v²·φ_t'',  value ω = −v·φ_t'
@@ -36,6 +36,7 @@ from railride.model.assembly import GRAVITY, LinearModel, assemble
 from railride.model.checks import check
 from railride.model.outputs import Output
 from railride.model.statics import static_response
+from railride.track.frame import frame_motion_along
 from railride.track.irregularities import synthesise
 from railride.track.linefile import resolve_line
 from railride.vehicles import load
@@ -162,20 +163,14 @@ def track_inputs(model: LinearModel, system, line, irregularity, s_car, v: float
     for body in model.description.bodies:
         s = s_car + body.cg[0]
         state = line.evaluate(s)
-        k, k1, D, D1, D2 = (state.curvature, state.curvature_rate, state.cant, state.cant_rate,
-                            state.cant_rate2)
-        phi = state.cant_angle
-        c = np.cos(phi)
-        p1 = D1 / (G * c)
-        p2 = D2 / (G * c) + D1 ** 2 * np.sin(phi) / (G ** 2 * c ** 3)
-        a_t = v * v * k * c - GRAVITY * np.sin(phi)
-        a_t_rate = v * (v * v * (k1 * c - k * np.sin(phi) * p1) - GRAVITY * c * p1)
-        omega, alpha = -v * p1, -v * v * p2
+        a_t, a_t_rate, omega, alpha, yaw, yaw_rate = frame_motion_along(
+            v, state.curvature, state.curvature_rate, state.cant, state.cant_rate,
+            state.cant_rate2, G, GRAVITY)
         integral = np.concatenate([[0.0], np.cumsum(dt / 2 * (a_t[1:] + a_t[:-1])
                                                       + dt * dt / 12 * (a_t_rate[:-1] - a_t_rate[1:]))])
         h = body.cg[2]
         values = {"y": (integral - h * omega, a_t - h * alpha), "roll": (omega, alpha),
-                  "yaw": (v * k, v * v * k1)}
+                  "yaw": (yaw, yaw_rate)}
         for dof in body.dofs:
             u[names.index(f"v:{body.name}.{dof}")] = values[dof][0]
             u[names.index(f"vdot:{body.name}.{dof}")] = values[dof][1]
