@@ -67,8 +67,32 @@ def test_scheduling_falls_back_without_the_privilege(monkeypatch):
 
     monkeypatch.setattr(os, "sched_setscheduler", refuse)
     monkeypatch.setattr(clock, "_lock_memory", lambda: "Cannot allocate memory")
+    monkeypatch.setattr(clock, "_cpu_latency_request", None)
+    monkeypatch.setattr(clock, "CPU_LATENCY_DEVICE", "/nonexistent/cpu_dma_latency")
     applied = realtime_scheduling()
     assert applied["policy"] == "SCHED_OTHER" and not applied["memory_locked"]
-    assert set(applied["refused"]) == {"policy", "mlockall"}
+    assert not applied["cpu_latency_held"]
+    assert set(applied["refused"]) == {"policy", "mlockall", "cpu_dma_latency"}
     text = describe_scheduling(applied)
     assert "Operation not permitted" in text and "Cannot allocate memory" in text
+    assert "No such file or directory" in text and "latency 0" not in text
+
+
+def test_cpu_latency_request_is_zero_and_held_open(monkeypatch, tmp_path):
+    device = tmp_path / "cpu_dma_latency"
+    device.write_bytes(b"")
+    monkeypatch.setattr(clock, "_cpu_latency_request", None)
+    monkeypatch.setattr(clock, "CPU_LATENCY_DEVICE", str(device))
+    monkeypatch.setattr(os, "sched_setscheduler", lambda *args: None)
+    monkeypatch.setattr(clock, "_lock_memory", lambda: None)
+    applied = realtime_scheduling()
+    fd = clock._cpu_latency_request
+    try:
+        assert applied["cpu_latency_held"] and "cpu_dma_latency" not in applied["refused"]
+        assert device.read_bytes() == (0).to_bytes(4, "little")  # a 32-bit 0 µs request
+        os.fstat(fd)  # still open: the kernel drops the request when it is closed
+        assert realtime_scheduling()["cpu_latency_held"] and clock._cpu_latency_request == fd
+        assert device.read_bytes() == (0).to_bytes(4, "little")  # asked once per process
+        assert "CPU wake-up latency 0 µs" in describe_scheduling(applied)
+    finally:
+        os.close(fd)
