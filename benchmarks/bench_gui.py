@@ -5,10 +5,11 @@ after a warm-up, four phases of equal length, the dynamics server's overrun coun
 from its SUBSYSTEM_STATUS (through the gateway's /api/status) at the start and end of each:
 
 1. no browser;
-2. the operator GUI and the 3D view open in headless Chromium (two windows) — the
-   display delay is measured in the pages: from the dynamics server's send time of a
-   VEHICLE_STATE (its CLOCK_MONOTONIC stamp moved to the wall clock) to the end of the
-   first frame that shows it (3D view: after `render`; GUI: the readouts' update);
+2. the operator GUI and the 3D view (adaptive resolution) open in headless Chromium (two
+   windows) — the display delay is measured in the pages: from the dynamics server's
+   send time of a VEHICLE_STATE (its CLOCK_MONOTONIC stamp moved to the wall clock) to
+   the start of the frame after the first one that shows it (by then the browser has
+   drawn that one: `render` and the readouts' update only queue the work);
 3. browsers opened and closed, one every 3 s;
 4. a stalled browser: a WebSocket client that never reads (the gateway skips its frames,
    then drops it when it misses the WebSocket pings).
@@ -167,7 +168,8 @@ def main() -> None:
                 for name, handle in (("GUI", main_window), ("3D view", driver.window_handles[-1])):
                     driver.switch_to.window(handle)
                     out[name] = driver.execute_script(
-                        "return {delays: window.railride.delays, frames: window.railride.frames}")
+                        "return {delays: window.railride.delays, frames: window.railride.frames,"
+                        " scale: window.railrideView ? window.railrideView.resolution.scale : null}")
                 return out
             finally:
                 driver.quit()
@@ -214,7 +216,8 @@ def main() -> None:
         if isinstance(extra, dict) and "GUI" in extra:
             for page, data in extra.items():
                 fps = data["frames"] / (phase_s - 5.0)
-                print(f"      {page:8s} display delay {percentiles(data['delays'])}; {fps:.1f} frames/s")
+                scale = f" at {100 * data['scale']:.0f} % resolution" if data.get("scale") else ""
+                print(f"      {page:8s} display delay {percentiles(data['delays'])}; {fps:.1f} frames/s{scale}")
         elif extra:
             print(f"      {extra}")
     d = final["dynamics"]

@@ -181,6 +181,39 @@ def test_3d_view_renders_a_changing_image(browser, simulator, artifacts):
         browser.switch_to.window(main)
 
 
+def test_3d_view_resolution_follows_the_frame_time(gui):
+    """The adaptive render resolution, fed frame times: 50 ms frames (20 fps) cut the
+    pixel ratio by √(0.8·26/50) per second down to 0.4; 10 ms frames raise it by 0.1 per
+    second to 1; 22 ms frames (in the band) and a fixed scale leave it alone."""
+    steps = gui.execute_async_script("""
+        const done = arguments[arguments.length - 1];
+        import('/static/view3d.js').then(({ Resolution }) => {
+          const run = (fixed, intervals) => {
+            const ratios = [];
+            const renderer = { setPixelRatio: (r) => ratios.push(r) };
+            const r = new Resolution(renderer, fixed);
+            let t = 0;
+            for (const [dt, n] of intervals) for (let i = 0; i < n; i++) { t += dt; r.frame(t); }
+            return { ratios, scale: r.scale, adaptive: r.adaptive };
+          };
+          done({
+            slow: run(null, [[50, 100]]),
+            recover: run(null, [[50, 100], [10, 1000]]),
+            band: run(null, [[50, 30], [22, 300]]),
+            fixed: run(0.5, [[50, 100], [10, 1000]]),
+          });
+        });
+    """)
+    dpr = min(gui.execute_script("return window.devicePixelRatio || 1"), 1)
+    slow = [round(r / dpr, 6) for r in steps["slow"]["ratios"]]
+    assert slow[:2] == [0.65, 0.4] and set(slow[2:]) <= {0.4}  # 0.645 → 0.65; 0.42 → 0.4 (the floor)
+    recover = [round(r / dpr, 6) for r in steps["recover"]["ratios"]]
+    assert recover[2:] == [0.5, 0.6, 0.7, 0.8, 0.9, 1.0] and steps["recover"]["scale"] == 1
+    assert [round(r / dpr, 6) for r in steps["band"]["ratios"]] == [0.65]  # then held
+    assert steps["fixed"]["ratios"] == [] and steps["fixed"]["scale"] == 0.5
+    assert not steps["fixed"]["adaptive"] and steps["slow"]["adaptive"]
+
+
 def test_scenario_change_restarts_the_processes(gui, simulator):
     session = gui.execute_script("return window.railride.latest.t")
     gui.execute_script("document.getElementById('line').value = window.railrideConfig().settings.line; "

@@ -42,11 +42,11 @@ async def _scenario():
         flags = int(VehicleFlag.RUNNING | VehicleFlag.TILT_ENABLED | VehicleFlag.TCU_EXTERNAL)
         for k in range(40):
             state = VehicleState(s=100.0 + k, km=206.4, speed=31.9, track_accel=1.0,
-                                 seat_force=(0.0, -0.4, -9.81), flags=flags)
+                                 seat_force=(0.0, -0.7, -9.81), body_ay=0.4, flags=flags)
             sim.send(state, [gateway.link.address], 0.005 * k)
             await asyncio.sleep(0.005)
         sample = (await _replies(ws, "sample"))["d"]
-        assert sample["v"] == pytest.approx(31.9) and sample["ay"] == pytest.approx(0.4)
+        assert sample["v"] == pytest.approx(31.9) and sample["ay"] == pytest.approx(0.4)  # the floor's
         assert sample["aq1"] == pytest.approx(0.35) and abs(sample["tw"] / 1e3 - time.time()) < 60
 
         await ws.write_message(json.dumps({"type": "set", "speed_kmh": 90, "id": 1}))

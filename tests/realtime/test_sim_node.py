@@ -41,7 +41,7 @@ def _check_state(m, car):
     assert (m.curvature, m.cant_angle, m.track_accel) == (k, cant, car.frame[0, 0])
     assert m.car_body == car.body("car_body") and m.bogie_1 == car.body("bogie_1")
     assert m.bogie_2 == car.body("bogie_2") and m.bolster == car.bolster_angles()
-    assert m.seat_force[1] == -car.output("seat_ay")
+    assert m.seat_force[1] == -car.output("seat_ay") and m.body_ay == car.output("floor_ay")
     assert m.seat_rate == (car.frame[1, 0] + m.car_body[4], 0.0, -(car.frame[2, 0] + m.car_body[5]))
     assert m.seat_attitude == (-cant + m.car_body[1], math.atan(car.track_row[6]),
                                -(car.track_row[7] + m.car_body[2]))

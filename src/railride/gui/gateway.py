@@ -9,7 +9,7 @@ slow browser costs the gateway nothing and the simulation nothing at all: the re
 processes only ever send UDP to the gateway's port.
 
 Pages: ``/`` operator GUI, ``/view`` 3D view alone (``?camera=cab|outside``,
-``?fov=DEGREES`` horizontal, ``?wide=1``, ``?scale=0.5`` render resolution), ``/api/line`` the line geometry,
+``?fov=DEGREES`` horizontal, ``?wide=1``, ``?scale=0.5`` fixed render resolution, adaptive without), ``/api/line`` the line geometry,
 ``/api/config``, ``/api/status`` (what the status panel shows), ``/ws`` the WebSocket (JSON messages, `railride.gui.commands` for the operator's).
 """
 
@@ -112,6 +112,7 @@ class Client:
         self.pending = None
         self.skipped = 0
         self.fps: float | None = None
+        self.scale: float | None = None  # a 3D view's render resolution per CSS pixel
         self.delay_ms: float | None = None
 
     def send(self, text: str) -> None:
@@ -245,7 +246,8 @@ class Gateway:
                 "udp_dropped": self.link.counters.dropped, "udp_lost": self.link.counters.lost}
 
     def status(self) -> dict:
-        views = [{"fps": c.fps, "skipped": c.skipped} for c in self.clients if c.kind == "view"]
+        views = [{"fps": c.fps, "scale": c.scale, "delay_ms": c.delay_ms, "skipped": c.skipped}
+                 for c in self.clients if c.kind == "view"]
         return self.monitor.status(time.monotonic(), self.gateway_status(), views)
 
     def hello(self) -> dict:
@@ -259,6 +261,7 @@ class Gateway:
         try:
             if kind == "fps":
                 client.fps, client.delay_ms = message.get("fps"), message.get("delay_ms")
+                client.scale = message.get("scale")
                 return {}
             if kind == "run":
                 self.send(run_command(message))

@@ -133,8 +133,8 @@ class Monitor:
         if h.session != self.session or (self._last_t is not None and h.sim_time < self._last_t - 1e-9):
             self._restart(h.session)
         self._last_t = h.sim_time
-        ay = -m.seat_force[1]  # cab axes y right → y left
-        az = -m.seat_force[2]  # cab axes z down → z up
+        ay = m.body_ay  # floor, car centre, y left
+        az = -m.seat_force[2]  # driver's seat, cab axes z down → z up
         self.comfort.add(h.sim_time, ay, az)
         self.transitions.add(h.sim_time, m.s, ay, m.seat_rate[0])
         self.new_results.extend(self.transitions.check(m.s))

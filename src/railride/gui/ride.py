@@ -2,9 +2,10 @@
 (EN 12299: r.m.s. of the weighted acceleration over the last 5 s, Wd lateral, Wb
 vertical) and P_CT after each curve transition.
 
-Both read the specific force at the driver's seat of VEHICLE_STATE (the only car body
-acceleration the protocol carries), in m/s². The stream's rate is estimated from its
-first samples' simulation times.
+Both read VEHICLE_STATE: laterally the car body floor at the car centre (``body_ay``,
+where EN 12299 measures; the gauge of the quasi-static references), vertically the
+driver's seat (the 9-DOF car has no vertical body freedom: only roll moves it), in m/s².
+The stream's rate is estimated from its first samples' simulation times.
 """
 
 from __future__ import annotations

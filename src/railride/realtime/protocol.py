@@ -25,9 +25,10 @@ import math
 import struct
 from dataclasses import astuple, dataclass, fields
 from enum import IntEnum
+from typing import NamedTuple
 
 MAGIC = b"TTXS"
-VERSION = 1
+VERSION = 2  # 2: VEHICLE_STATE.body_ay
 HEADER = struct.Struct("<4sHHIIQd")
 HEADER_SIZE = HEADER.size  # 32
 MAX_DATAGRAM = 1472  # bytes: one Ethernet frame without IP fragmentation
@@ -145,6 +146,8 @@ LAYOUTS: dict[MsgType, dict[str, tuple]] = {
         "seat_force": _f("d", "m/s²", "specific force at the driver's seat, cab axes x, y, z", 3),
         "seat_rate": _f("d", "rad/s", "angular rates p, q, r of the car body, cab axes", 3),
         "seat_attitude": _f("d", "rad", "absolute car body roll, pitch, yaw (heading)", 3),
+        "body_ay": _f("d", "m/s²", "car body floor lateral specific force at the car centre "
+                                   "(y left), where EN 12299 measures"),
         "flags": _f("I", "", "VehicleFlag bits"),
     },
     MsgType.TRACK_PREVIEW: {
@@ -209,8 +212,9 @@ LAYOUTS: dict[MsgType, dict[str, tuple]] = {
 }
 
 
-@dataclass(frozen=True)
-class Header:
+class Header(NamedTuple):
+    """A datagram's header, checked (a tuple: decoded for every packet, cheap to build)."""
+
     version: int
     type: MsgType
     seq: int
@@ -253,6 +257,7 @@ MESSAGES = {cls.TYPE: cls for cls in (VehicleState, TrackPreview, TcuSensor, Til
 PAYLOADS = {t: struct.Struct("<" + "".join(f"{c[1]}{c[0]}" for c in layout.values()))
             for t, layout in LAYOUTS.items()}
 SIZES = {t: HEADER_SIZE + p.size for t, p in PAYLOADS.items()}  # bytes per datagram
+_TYPES = {int(t): t for t in MESSAGES}  # header type number → MsgType
 
 
 def encode(message, seq: int, session: int, t_send_ns: int, sim_time: float) -> bytes:
@@ -281,9 +286,9 @@ def decode_header(data: bytes) -> Header:
         raise ProtocolError(f"bad magic {magic!r}")
     if version != VERSION:
         raise ProtocolError(f"version {version}, this side speaks {VERSION}")
-    if mtype not in MESSAGES:
+    if mtype not in _TYPES:
         raise ProtocolError(f"unknown message type {mtype}")
-    mtype = MsgType(mtype)
+    mtype = _TYPES[mtype]
     if len(data) != SIZES[mtype]:
         raise ProtocolError(f"{mtype.name}: {len(data)} bytes, expected {SIZES[mtype]}")
     if not math.isfinite(sim_time):

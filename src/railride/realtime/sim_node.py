@@ -26,7 +26,6 @@ from __future__ import annotations
 import gc
 import json
 import math
-import struct
 import sys
 from dataclasses import dataclass, field
 
@@ -34,7 +33,8 @@ import numba
 import numpy as np
 
 from railride.model.assembly import GRAVITY
-from railride.realtime.car import CANT, CURVATURE, GRADIENT, HEADING, RealtimeCar
+from railride.realtime.car import (ACCEL, CANT, CURVATURE, GRADIENT, HEADING, POSITION, SPEED,
+                                  RealtimeCar)
 from railride.realtime.clock import (Durations, Pacer, StepStats, describe_scheduling, now_ns,
                                      realtime_scheduling)
 from railride.realtime.link import Endpoint
@@ -44,7 +44,6 @@ from railride.realtime.protocol import (HEADER_SIZE, LAYOUTS, PREVIEW_POINTS, Ac
 
 PREVIEW_SPACING = 2.0  # m between TRACK_PREVIEW points
 STATUS_PERIOD = 0.5  # s
-FLAGS = struct.Struct("<I")  # VEHICLE_STATE.flags, after its float64 fields
 TRACK_COLS = np.array([CURVATURE, CANT, GRADIENT, HEADING])  # of RealtimeCar.track_row
 
 
@@ -97,17 +96,20 @@ def _sensor_payload(s, v, x, y, frame, servo, rows, out):
 
 
 @numba.njit(cache=True)
-def _state_payload(s, v, a, x, y, frame, track_row, track_cols, servo, body_rows, seat_row,
-                   G, g, out):
-    """VEHICLE_STATE float64 fields into ``out``, but for ``km`` (out[1]), from the car at
-    ``s`` (m), ``v`` (m/s), ``a`` (m/s²) and its arrays. ``track_cols``: columns of the
-    curvature, cant, gradient and heading in ``track_row``; ``body_rows``: x rows of the
-    car body, front and rear bogie (y, roll, yaw, rates); ``seat_row``: y row of seat_ay;
-    ``G`` the rail spacing (m), ``g`` gravity (m/s²)."""
+def _state_payload(state, x, y, frame, track_row, track_cols, servo, body_rows, y_rows,
+                   constants, out):
+    """VEHICLE_STATE float64 fields into ``out`` from the car's arrays (``state``: s, v, a
+    at `POSITION`, `SPEED`, `ACCEL`). ``track_cols``: columns of the curvature, cant,
+    gradient and heading in ``track_row``; ``body_rows``: x rows of the car body, front
+    and rear bogie (y, roll, yaw, rates); ``y_rows``: y rows of seat_ay and floor_ay;
+    ``constants``: the line's start km (`Line.km`), rail spacing G (m), gravity g (m/s²)."""
+    s, v, a = state[POSITION], state[SPEED], state[ACCEL]
+    start_km, G, g = constants[0], constants[1], constants[2]
     k, D = track_row[track_cols[0]], track_row[track_cols[1]]
     grade, heading = track_row[track_cols[2]], track_row[track_cols[3]]
     cant = math.asin(max(min(D / G, 1.0), -1.0))
-    out[0], out[2], out[3], out[4], out[5], out[6] = s, v, a, k, cant, frame[0, 0]
+    out[0], out[1], out[2], out[3] = s, start_km + s / 1000.0, v, a
+    out[4], out[5], out[6] = k, cant, frame[0, 0]
     for b in range(3):
         for i in range(6):
             out[7 + 6 * b + i] = x[body_rows[b, i]]
@@ -115,10 +117,11 @@ def _state_payload(s, v, a, x, y, frame, track_row, track_cols, servo, body_rows
         out[25 + j] = servo[0, j] if j < servo.shape[1] else 0.0
     roll = -cant + out[8]  # absolute: the track plane rolls by −φ_t
     lateral = -v * v * k  # cab axes, y right: centripetal acceleration
-    out[27], out[28] = a + g * grade, -y[seat_row]  # seat specific force, cab axes
+    out[27], out[28] = a + g * grade, -y[y_rows[0]]  # seat specific force, cab axes
     out[29] = -(lateral * math.sin(roll) + g * math.cos(roll))
     out[30], out[31], out[32] = frame[1, 0] + out[11], 0.0, -(frame[2, 0] + out[12])  # p, q, r
     out[33], out[34], out[35] = roll, math.atan(grade), -(heading + out[9])  # attitude
+    out[36] = y[y_rows[1]]  # floor, car centre, y left
 
 
 class SimNode:
@@ -153,7 +156,9 @@ class SimNode:
         # payloads written in place in the link's datagrams
         self._sensor_out = _doubles(link, MsgType.TCU_SENSOR)
         self._state_out = _doubles(link, MsgType.VEHICLE_STATE)
-        self._flags_at = HEADER_SIZE + self._state_out.nbytes
+        self._state_flags = np.frombuffer(link.datagram(MsgType.VEHICLE_STATE), "<u4", 1,
+                                          HEADER_SIZE + self._state_out.nbytes)
+        self._state_constants = np.array([car.line.start_km, car.line.rail_spacing, GRAVITY])
         preview = link.datagram(MsgType.TRACK_PREVIEW)
         self._preview_head = np.frombuffer(preview, "<f8", 2, HEADER_SIZE)  # s0, ds
         self._preview_out = np.frombuffer(preview, "<f4", 3 * PREVIEW_POINTS,
@@ -164,6 +169,7 @@ class SimNode:
                                       *torques, car.body_rows["bogie_1"][5],
                                       car.body_rows["bogie_1"][4], car.body_rows["car_body"][4]])
         self._body_rows = np.array([car.body_rows[b] for b in ("car_body", "bogie_1", "bogie_2")])
+        self._state_y_rows = np.array([rows["seat_ay"], rows["floor_ay"]])
         self._write_sensor()  # compile or load the payload writers now, not in the loop
         self._write_state()
         self._write_preview()
@@ -262,18 +268,16 @@ class SimNode:
 
     def _write_state(self) -> None:
         """The VEHICLE_STATE payload, written into the link's datagram."""
-        car, out = self.car, self._state_out
-        _state_payload(car.s, car.v, car.a, car.x, car.y, car.frame, car.track_row, TRACK_COLS,
-                       car.servo, self._body_rows, car.output_rows["seat_ay"],
-                       car.line.rail_spacing, GRAVITY, out)
-        s = out[0]
-        out[1] = car.line.km(s)
-        flags = ((VehicleFlag.RUNNING if self.running else 0) | (VehicleFlag.PAUSED if self.paused else 0)
-                 | (VehicleFlag.TILT_ENABLED if self.tilt_enabled else 0)
-                 | (VehicleFlag.TCU_EXTERNAL if self.external else 0)
-                 | (VehicleFlag.TCU_TIMEOUT if self.timed_out else 0)
-                 | (VehicleFlag.END_OF_LINE if s >= car.s_end - 2.0 else 0))
-        FLAGS.pack_into(self.link.datagram(MsgType.VEHICLE_STATE), self._flags_at, flags)
+        car = self.car
+        _state_payload(car.state, car.x, car.y, car.frame, car.track_row, TRACK_COLS, car.servo,
+                       self._body_rows, self._state_y_rows, self._state_constants,
+                       self._state_out)
+        self._state_flags[0] = (
+            (VehicleFlag.RUNNING if self.running else 0) | (VehicleFlag.PAUSED if self.paused else 0)
+            | (VehicleFlag.TILT_ENABLED if self.tilt_enabled else 0)
+            | (VehicleFlag.TCU_EXTERNAL if self.external else 0)
+            | (VehicleFlag.TCU_TIMEOUT if self.timed_out else 0)
+            | (VehicleFlag.END_OF_LINE if self._state_out[0] >= car.s_end - 2.0 else 0))
 
     def _write_preview(self) -> None:
         """The TRACK_PREVIEW payload, written into the link's datagram."""

@@ -19,7 +19,7 @@ const charts = {
   speed: new Chart($('plot-speed'), 'Speed', 'km/h', [
     { label: 'speed' }, { label: 'line limit', dash: true, colour: '#c62828' },
     { label: 'setpoint', dash: true, colour: '#1a7f37' }], 10),
-  lateral: new Chart($('plot-lateral'), 'Lateral acceleration, car body at the driver\'s seat', 'm/s²', [
+  lateral: new Chart($('plot-lateral'), 'Lateral acceleration, car body floor (centre)', 'm/s²', [
     { label: 'measured' }, { label: 'quasi-static, no tilt', dash: true },
     { label: 'quasi-static, with tilt (1 − C)·aₜ', dash: true }], 1),
   tilt: new Chart($('plot-tilt'), 'Tilt: car body roll relative to the track', '°', [
@@ -130,7 +130,7 @@ function showStatus(st) {
       + `timeouts ${bad(t.timeouts)}${t.timeout ? ' · <span class="bad">TIMED OUT</span>' : ''} · rx ${t.received ?? '—'} dropped ${bad(t.dropped ?? 0)} lost ${bad(t.lost ?? 0)}`),
     row('motion base', m.alive, m.state ? `${m.state} · status ${fmt(m.status_hz, 0)} Hz · lost ${bad(m.status_lost)} · envelope ${fmt(100 * Math.max(...m.envelope), 0)} % · actuators ${fmt(100 * m.actuator_usage, 0)} %${m.flags.length ? ' · ' + m.flags.join(' ') : ''}` : 'not heard'),
     row('GUI gateway', g.alive, `${g.clients} browsers · ${g.frames} frames · skipped ${g.skipped} · commands ${g.commands} · refused ${g.errors}<br>udp rx ${g.udp_received} dropped ${bad(g.udp_dropped)} lost ${bad(g.udp_lost)}`),
-    row('visual (3D)', v.alive, v.views.length ? v.views.map((x, i) => `view ${i + 1}: ${fmt(x.fps, 0)} fps, delay ${fmt(x.delay_ms, 0)} ms`).join('<br>') : 'no 3D view open'),
+    row('visual (3D)', v.alive, v.views.length ? v.views.map((x, i) => `view ${i + 1}: ${fmt(x.fps, 0)} fps at ${fmt(x.scale === null ? null : 100 * x.scale, 0)} % resolution, delay ${fmt(x.delay_ms, 0)} ms`).join('<br>') : 'no 3D view open'),
   ];
   $('status-rows').innerHTML = rows.join('');
   showMotion(m);
@@ -164,7 +164,12 @@ function addResult(r) {
 // ---- readouts (every frame) ---------------------------------------------------------
 const FLAG_NAMES = [[1, 'running'], [2, 'paused'], [4, 'tilt on'], [8, 'TCU external'], [16, 'TCU timeout', 'warn'], [32, 'end of line', 'warn']];
 
+// The sample whose readouts the previous frame updated counts as shown when the next frame
+// starts: the browser has painted the previous one by then.
+let painting = null;
+
 function readouts() {
+  if (painting) { shown(painting); painting = null; }
   if (dirty && latest) {
     const d = latest;
     $('r-speed').textContent = `${(3.6 * d.v).toFixed(1)} km/h`;
@@ -181,7 +186,7 @@ function readouts() {
     $('flags').innerHTML = FLAG_NAMES.filter(([bit]) => d.flags & bit).map(([, n, c]) => `<span class="${c || ''}">${n}</span>`).join('');
     map.draw(d.s);
     dirty = false;
-    shown(d);
+    painting = d;
   }
   stats.frames++;
   requestAnimationFrame(readouts);

@@ -22,6 +22,13 @@ const EYE = 2.7; // m, driver's eye above rail
 const SKY = new THREE.Color(0x9cc2e6);
 const HORIZON = new THREE.Color(0xc9dcea);
 const GRASS = 0x587a3c;
+// Adaptive render resolution: the pixel ratio (per CSS pixel) follows the frame interval
+// so that a slow or software GPU still draws some 40 frames a second (the display delay is
+// about two frame intervals); a fast one stays at 1.
+const FRAME_SLOW = 26; // ms: over this (median of a window), lower the resolution
+const FRAME_FAST = 18; // ms: under this, raise it
+const SCALE_MIN = 0.4;
+const SCALE_WINDOW = 1000; // ms of frames per decision
 const LOOK_FORWARD = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(0, 1, 0), -Math.PI / 2); // camera −z onto +x
 
 function random(seed) { // small deterministic generator per chunk
@@ -279,15 +286,55 @@ function hills(scene) {
   return [ridge];
 }
 
+// The render resolution per CSS pixel: `fixed` (0.25–1), or adaptive when null — every
+// SCALE_WINDOW ms the median frame interval moves it down (the pixel count in proportion
+// to the time over budget) or up by 0.1, within SCALE_MIN…1.
+export class Resolution {
+  constructor(renderer, fixed) {
+    this.renderer = renderer;
+    this.adaptive = fixed === null;
+    this.scale = this.adaptive ? 1 : fixed;
+    this.intervals = [];
+    this.windowStart = null;
+    this.last = null;
+  }
+
+  frame(now) {
+    if (this.last !== null) this.intervals.push(now - this.last);
+    this.last = now;
+    if (!this.adaptive) return;
+    if (this.windowStart === null) this.windowStart = now;
+    if (now - this.windowStart < SCALE_WINDOW || this.intervals.length < 5) return;
+    const sorted = this.intervals.slice().sort((a, b) => a - b);
+    const median = sorted[sorted.length >> 1];
+    this.intervals.length = 0;
+    this.windowStart = now;
+    let next = this.scale;
+    if (median > FRAME_SLOW) next = this.scale * Math.sqrt((0.8 * FRAME_SLOW) / median);
+    else if (median < FRAME_FAST) next = this.scale + 0.1;
+    next = Math.min(Math.max(Math.round(next * 20) / 20, SCALE_MIN), 1);
+    if (next !== this.scale) {
+      this.scale = next;
+      this.apply();
+      this.last = null; // the resize's own frame is not a sample
+    }
+  }
+
+  apply() {
+    this.renderer.setPixelRatio(this.scale * Math.min(window.devicePixelRatio || 1, 1));
+  }
+}
+
 export class View3D {
   // options: camera "cab" | "outside", fov (horizontal degrees), scale (render
-  // resolution per CSS pixel: below 1 for a slow GPU, the image is scaled up).
+  // resolution per CSS pixel, 0.25–1, the image scaled up; null: adaptive).
   constructor(container, options) {
     this.container = container;
     this.mode = options.camera === 'outside' ? 'outside' : 'cab';
     this.fov = options.fov;
     this.renderer = new THREE.WebGLRenderer({ antialias: false, powerPreference: "high-performance" });
-    this.renderer.setPixelRatio(options.scale * Math.min(window.devicePixelRatio || 1, 1));
+    this.resolution = new Resolution(this.renderer, options.scale);
+    this.resolution.apply();
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     container.appendChild(this.renderer.domElement);
     this.camera = new THREE.PerspectiveCamera(50, 1, 0.3, 12000);
@@ -359,7 +406,12 @@ export class View3D {
     return { s: d.s + d.v * moving + 0.5 * d.a * moving * moving, dt: moving };
   }
 
+  // One frame. The sample drawn by the previous frame counts as shown now: its frame has
+  // been drawn by the time the browser starts the next one (render only queues the work).
   frame() {
+    const now = performance.now();
+    if (this.drawn) shown(this.drawn);
+    this.resolution.frame(now);
     if (this.line && this.state) {
       const d = this.state;
       const { s, dt } = this.extrapolated();
@@ -383,10 +435,9 @@ export class View3D {
       for (const m of this.backdrop) m.position.set(this.camera.position.x, 0, this.camera.position.z);
     }
     this.renderer.render(this.scene, this.camera);
-    if (this.state) shown(this.state);
+    this.drawn = this.state;
     this.frames++;
     stats.frames++;
-    const now = performance.now();
     if (now - this.fpsStart >= 2000) {
       this.fpsValue = (this.frames * 1000) / (now - this.fpsStart);
       this.frames = 0;
@@ -401,7 +452,8 @@ export function startViewPage() {
   const wide = params.get('wide') === '1';
   const fov = Number(params.get('fov')) || (wide ? 120 : 80);
   const container = document.getElementById('view');
-  const scale = Math.min(Math.max(Number(params.get('scale')) || 1, 0.25), 1);
+  const fixed = Number(params.get('scale'));
+  const scale = params.has('scale') && fixed > 0 ? Math.min(Math.max(fixed, 0.25), 1) : null; // else adaptive
   const view = new View3D(container, { camera: params.get('camera') || 'cab', fov, scale });
   const hud = document.getElementById('hud');
   let lineGeneration = null;
@@ -420,7 +472,7 @@ export function startViewPage() {
   setInterval(() => {
     if (view.fpsValue !== null) {
       const recent = stats.delays.slice(-100);
-      link.send({ type: 'fps', fps: Math.round(view.fpsValue * 10) / 10,
+      link.send({ type: 'fps', fps: Math.round(view.fpsValue * 10) / 10, scale: view.resolution.scale,
                   delay_ms: recent.length ? Math.round(recent.reduce((a, b) => a + b, 0) / recent.length) : null });
     }
   }, 2000);
@@ -437,7 +489,7 @@ export function startViewPage() {
     view.frame();
     const d = view.state;
     if (d) {
-      hud.textContent = `${(3.6 * d.v).toFixed(0)} km/h   km ${d.km.toFixed(3)}   tilt ${(d.roll * 180 / Math.PI).toFixed(1)}°   ${view.mode}   FOV ${view.fov}°   ${view.fpsValue ? view.fpsValue.toFixed(0) + ' fps' : ''}`;
+      hud.textContent = `${(3.6 * d.v).toFixed(0)} km/h   km ${d.km.toFixed(3)}   tilt ${(d.roll * 180 / Math.PI).toFixed(1)}°   ${view.mode}   FOV ${view.fov}°   ${view.fpsValue ? view.fpsValue.toFixed(0) + ' fps' : ''}   ${(100 * view.resolution.scale).toFixed(0)} % resolution${view.resolution.adaptive ? ' (auto)' : ''}`;
     }
     requestAnimationFrame(loop);
   };
