@@ -79,3 +79,32 @@ def test_ctrl_c_stops_all(processes):
     assert sim.returncode == 0, err
     assert {"sim", "tcu"} <= set(summaries(out))
     assert "Traceback" not in err
+
+
+def test_started_deaf_to_sigint_it_still_stops_every_child_cleanly(processes):
+    """As from a script's ``&``: SIGINT ignored, inherited by every child. SIGTERM to the
+    simulator stops the set, and each child still prints its summary (it is not killed)."""
+    base = consecutive_ports(5)
+    view = Endpoint(("127.0.0.1", base + 3))
+    sim = subprocess.Popen([sys.executable, "-m", "railride", "simulator", "--no-gui",
+                            "--base-port", str(base)], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True,
+                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    processes.append(sim)
+    end = time.monotonic() + 40
+    seen = False
+    while time.monotonic() < end and not seen:
+        view.wait_readable(0.1)
+        seen = any(p.header.type is MsgType.VEHICLE_STATE for p in view.poll())
+    view.close()
+    assert seen, "no vehicle state"
+    sim.send_signal(signal.SIGINT)  # ignored
+    time.sleep(1.0)
+    assert sim.poll() is None
+    started = time.monotonic()
+    sim.send_signal(signal.SIGTERM)
+    out, err = sim.communicate(timeout=30)
+    assert sim.returncode == 0, err
+    assert time.monotonic() - started < 8.0  # stopped, not killed after the 10 s timeout
+    assert {"sim", "tcu"} <= set(summaries(out)) and "exit codes" not in err
+    assert "Traceback" not in err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 import typer
@@ -27,11 +28,19 @@ def _root() -> None:
 from railride.cli import comfort_cmd, curve_cmd, gui_cmd, modes_cmd, motion_cmd, realtime_cmd, record_cmd, run_cmd, study_cmd, track_cmd  # noqa: E402,F401
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def main() -> None:
     """Console entry point: user errors become one line on stderr and exit code 2.
+    SIGTERM stops a command as Ctrl-C does (summaries printed, files closed): it is how
+    `railride simulator` stops its children, which a launch in the background (``&``)
+    leaves deaf to SIGINT.
 
     Set RAILRIDE_DEBUG=1 to see the traceback instead.
     """
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         app()
     except (InputError, ModelError) as exc:

@@ -129,9 +129,9 @@ def simulator(
     """Dynamics server, reference TCU (and the motion base if installed) on loopback, and
     the operator GUI in the browser (docs/gui.md).
 
-    Each runs in its own process and session; Ctrl-C (or the end of ``--duration``, which
-    bounds the dynamics server) stops them all with SIGINT. Scenario changes made in the
-    GUI restart the processes on the new scenario."""
+    Each runs in its own process and session; Ctrl-C or SIGTERM (or the end of
+    ``--duration``, which bounds the dynamics server) stops them all (with SIGTERM).
+    Scenario changes made in the GUI restart the processes on the new scenario."""
     if not 1024 <= base_port <= 65530:
         raise InputError(f"must be in 1024…65530, got {base_port}", key="--base-port")
     if duration is not None:

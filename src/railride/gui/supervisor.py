@@ -26,8 +26,10 @@ from railride.gui.commands import Settings
 from railride.scenario.curving import CurvingScenario
 from railride.vehicles import shipped as shipped_vehicles
 
-STOPPED_OK = (0, 130, -signal.SIGINT)  # exit codes of a process stopped by SIGINT
-STOP_TIMEOUT = 10.0  # s a child gets to stop on SIGINT before it is killed
+# exit codes of a child stopped by SIGTERM (a KeyboardInterrupt once `railride.cli.main`
+# runs; the signal itself before that)
+STOPPED_OK = (0, 130, -signal.SIGINT, -signal.SIGTERM)
+STOP_TIMEOUT = 10.0  # s a child gets to stop before it is killed
 
 
 @dataclass(frozen=True)
@@ -147,7 +149,8 @@ class Processes:
         return sim is not None and not self._lock.locked() and sim.poll() is not None
 
     def stop(self, recorder: bool = False) -> None:
-        """SIGINT to every child (and the recorder if asked), then wait; kill stragglers."""
+        """SIGTERM to every child (and the recorder if asked: SIGINT may be ignored, as in
+        a process started in the background), then wait; kill stragglers."""
         with self._lock:
             children = dict(self.children)
             if recorder and self.recorder is not None:
@@ -156,7 +159,7 @@ class Processes:
             self.children = {}
             for child in children.values():
                 if child.poll() is None:
-                    child.send_signal(signal.SIGINT)
+                    child.send_signal(signal.SIGTERM)
             deadline = time.monotonic() + STOP_TIMEOUT
             for name, child in children.items():
                 try:
