@@ -61,19 +61,24 @@ def test_simulator_runs_every_subsystem(tmp_path, processes):
         assert values == sorted(values)  # in original order
 
 
-def test_ctrl_c_stops_all(processes):
-    base = consecutive_ports(5)
-    view = Endpoint(("127.0.0.1", base + 3))
-    sim = subprocess.Popen([sys.executable, "-m", "railride", "simulator", "--base-port", str(base)],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    processes.append(sim)
-    end = time.monotonic() + 40
+def _wait_for_vehicle_state(view: Endpoint, timeout: float = 40.0) -> None:
+    """Until a VEHICLE_STATE reaches ``view`` (then closed); fails after ``timeout`` s."""
+    end = time.monotonic() + timeout
     seen = False
     while time.monotonic() < end and not seen:
         view.wait_readable(0.1)
         seen = any(p.header.type is MsgType.VEHICLE_STATE for p in view.poll())
     view.close()
     assert seen, "no vehicle state"
+
+
+def test_ctrl_c_stops_all(processes):
+    base = consecutive_ports(5)
+    view = Endpoint(("127.0.0.1", base + 3))
+    sim = subprocess.Popen([sys.executable, "-m", "railride", "simulator", "--base-port", str(base)],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    processes.append(sim)
+    _wait_for_vehicle_state(view)
     sim.send_signal(signal.SIGINT)
     out, err = sim.communicate(timeout=30)
     assert sim.returncode == 0, err
@@ -91,13 +96,7 @@ def test_started_deaf_to_sigint_it_still_stops_every_child_cleanly(processes):
                            stderr=subprocess.PIPE, text=True,
                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     processes.append(sim)
-    end = time.monotonic() + 40
-    seen = False
-    while time.monotonic() < end and not seen:
-        view.wait_readable(0.1)
-        seen = any(p.header.type is MsgType.VEHICLE_STATE for p in view.poll())
-    view.close()
-    assert seen, "no vehicle state"
+    _wait_for_vehicle_state(view)
     sim.send_signal(signal.SIGINT)  # ignored
     time.sleep(1.0)
     assert sim.poll() is None
