@@ -5,13 +5,15 @@ written with numpy, `TiltServo` and the engine's `Simulation.step` on the same t
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from railride.control.servo import TiltServo
 from railride.engine import Simulation
-from railride.model.assembly import GRAVITY
+from railride.errors import InputError
+from railride.model.assembly import GRAVITY, assemble
 from railride.realtime.car import (BRAKING, GRID, MARGIN, SPEED_GAIN, TRACTION, RealtimeCar,
                                    _row)
 from railride.scenario.curving import CurvingScenario
@@ -191,3 +193,59 @@ def test_frame_velocity_integrates_a_t_from_the_start(car):
     assert abs(a_t) > 0.1  # in the curve
     assert values[0] == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(np.diff(values), a_t * car.dt, rtol=2e-3)
+
+
+@pytest.mark.parametrize("car", ["tilting"], indirect=True)  # the one on irregular rails
+def test_vertical_car_equals_the_plant_on_the_rail_heights(car):
+    """The 17-DOF vertical car (ttx-vertical) stepped beside the tilting car: its outputs
+    equal y = Cξ + Du, ξ ← Φξ + Γu of its own plant, with u the rail heights z_v ∓ c/2 and
+    their rates v·dz/ds under each wheel, from the irregularity's own left and right rail
+    profiles on the car's grid (linear between grid points, as the car reads its table);
+    the car accelerating, then braking."""
+    vertical = car.vertical
+    assert vertical is not None and vertical.vehicle.name == "ttx-vertical"
+    irregularity = CurvingScenario(kind="curving", vehicle="ttx", line="jungang").irregularity
+    irr = synthesise(irregularity.family, irregularity.level, car.line.length + 2 * MARGIN,
+                     start=-MARGIN, seed=irregularity.seed,
+                     components=("vertical", "alignment", "cross_level"))
+    grid = -MARGIN + GRID * np.arange(car.rails.shape[0])
+    heights, slopes = np.array(irr.vertical(grid)), np.array(irr.vertical_slope(grid))  # (2, n)
+    plant = vertical.plant
+    channels = assemble(vertical.vehicle.description).inputs
+    inputs = list(plant.system.inputs)
+    side = {"left": 0, "right": 1}
+
+    def rail_inputs(s, v):
+        u = np.zeros(len(inputs))
+        for c in channels:
+            k = side[c.rail]
+            u[inputs.index(f"w:{c.name}")] = np.interp(s + c.x, grid, heights[k])
+            u[inputs.index(f"wdot:{c.name}")] = v * np.interp(s + c.x, grid, slopes[k])
+        return u
+
+    car.reset(float(car.line.s_at_km(START_KM)), START_SPEED)
+    u0 = rail_inputs(car.s, 0.0)
+    xi = plant.shifted(plant.equilibrium(u0), u0)
+    got, want = [], []
+    for k in range(STEPS):
+        u = rail_inputs(car.s, car.v)
+        want.append(plant.C @ xi + plant.D @ u)
+        xi = plant.Phi @ xi + plant.Gamma @ u
+        car.step((0.0, 0.0), stopped=k in BRAKE, follow_line=True)
+        got.append(vertical.y.copy())
+    got, want = np.array(got), np.array(want)
+    scale = np.abs(want).max(axis=0)
+    assert (scale > 0).all() and scale[0] > 0.02  # the rails move the car body (m/s²)
+    err = np.abs(got - want) / scale
+    assert err.max() <= 1e-9, f"relative difference {err.max():.3g} in column {err.max(0).argmax()}"
+
+
+def test_a_vertical_file_of_another_layout_is_refused(tmp_path):
+    text = (Path(__file__).parents[2] / "src/railride/vehicles/ttx.toml").read_text()
+    path = tmp_path / "ttx-own.toml"
+    path.write_text(text.replace('vertical = "ttx-vertical"', 'vertical = "ttx-nontilting"'))
+    scenario = CurvingScenario(kind="curving", line="jungang", vehicle=str(path))
+    with pytest.raises(InputError) as error:
+        RealtimeCar(scenario, None, 0.001, START_SPEED)
+    assert error.value.key == "vertical" and str(path) in str(error.value)
+    assert "two-bogie-vertical" in str(error.value)

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from railride.model.assembly import GRAVITY
 from railride.realtime.car import RealtimeCar
 from railride.realtime.link import Endpoint
 from railride.realtime.protocol import MsgType, TiltCommand, VehicleFlag
@@ -42,10 +43,18 @@ def _check_state(m, car):
     assert m.car_body == car.body("car_body") and m.bogie_1 == car.body("bogie_1")
     assert m.bogie_2 == car.body("bogie_2") and m.bolster == car.bolster_angles()
     assert m.seat_force[1] == -car.output("seat_ay") and m.body_ay == car.output("floor_ay")
-    assert m.seat_rate == (car.frame[1, 0] + m.car_body[4], 0.0, -(car.frame[2, 0] + m.car_body[5]))
-    assert m.seat_attitude == (-cant + m.car_body[1], math.atan(car.track_row[6]),
+    floor_az, seat_az, z, pitch, z_rate, pitch_rate = car.vertical.y  # the vertical car
+    assert (m.body_az, m.car_body_vertical) == (floor_az, (z, pitch, z_rate, pitch_rate))
+    assert abs(floor_az) > 0 and abs(pitch) > 0
+    assert m.seat_force[0] == car.a + GRAVITY * (car.track_row[6] - pitch)
+    roll = -cant + m.car_body[1]
+    assert m.seat_force[2] == -(-car.v ** 2 * k * math.sin(roll) + GRAVITY * math.cos(roll)) - seat_az
+    assert m.seat_rate == (car.frame[1, 0] + m.car_body[4], -pitch_rate,
+                           -(car.frame[2, 0] + m.car_body[5]))
+    assert m.seat_attitude == (roll, math.atan(car.track_row[6]) - pitch,
                                -(car.track_row[7] + m.car_body[2]))
     assert m.flags & VehicleFlag.RUNNING and m.flags & VehicleFlag.TCU_EXTERNAL
+    assert m.flags & VehicleFlag.VERTICAL
 
 
 def _check_preview(m, car):

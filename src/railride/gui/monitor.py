@@ -133,8 +133,8 @@ class Monitor:
         if h.session != self.session or (self._last_t is not None and h.sim_time < self._last_t - 1e-9):
             self._restart(h.session)
         self._last_t = h.sim_time
-        ay = m.body_ay  # floor, car centre, y left
-        az = -m.seat_force[2]  # driver's seat, cab axes z down → z up
+        ay, az = m.body_ay, m.body_az  # floor, car centre, y left and z up
+        vertical = bool(m.flags & VehicleFlag.VERTICAL)  # else no vertical motion to rate
         self.comfort.add(h.sim_time, ay, az)
         self.transitions.add(h.sim_time, m.s, ay, m.seat_rate[0])
         self.new_results.extend(self.transitions.check(m.s))
@@ -152,7 +152,8 @@ class Monitor:
             "aq1": _r((1.0 - c) * m.track_accel, 4),
             "roll": _r(m.car_body[1], 6), "bolster": _r(0.5 * (m.bolster[0] + m.bolster[1]), 6),
             "ideal": _r(-math.atan(c * m.track_accel / GRAVITY), 6), "rr": _r(m.seat_rate[0], 6),
-            "cy": None if cc_y is None else _r(cc_y, 4), "cz": None if cc_z is None else _r(cc_z, 4),
+            "cy": None if cc_y is None else _r(cc_y, 4),
+            "cz": None if cc_z is None or not vertical else _r(cc_z, 4),
             "body": [_r(v) for v in m.car_body], "b1": _r(m.bogie_1[1]), "b2": _r(m.bogie_2[1]),
             "limit": None if limit is None else _r(limit, 3), "flags": m.flags,
         }

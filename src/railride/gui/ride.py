@@ -2,9 +2,9 @@
 (EN 12299: r.m.s. of the weighted acceleration over the last 5 s, Wd lateral, Wb
 vertical) and P_CT after each curve transition.
 
-Both read VEHICLE_STATE: laterally the car body floor at the car centre (``body_ay``,
-where EN 12299 measures; the gauge of the quasi-static references), vertically the
-driver's seat (the 9-DOF car has no vertical body freedom: only roll moves it), in m/s².
+Both read the car body floor at the car centre of VEHICLE_STATE (where EN 12299
+measures): ``body_ay`` (the 9-DOF tilting car; the gauge of the quasi-static references)
+and ``body_az`` (the vertical car), in m/s².
 The stream's rate is estimated from its first samples' simulation times.
 """
 

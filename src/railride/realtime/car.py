@@ -1,4 +1,5 @@
-"""The 9-DOF tilting car on its line, stepped one fixed step at a time at a varying speed.
+"""The 9-DOF tilting car on its line, stepped one fixed step at a time at a varying speed,
+with its vertical motion from a 17-DOF vertical car on the same rails (`VerticalCar`).
 
 Built as `railride.scenario.curving` builds it (`outputs_for`, `gains`, the track-frame
 inputs of its module docstring, the bolster servos of the vehicle's tilt data), with two
@@ -68,6 +69,48 @@ def _row(table, s, out):
 
 
 @numba.njit(cache=True)
+def _rail_inputs(rails, s, v, rail_x, rail_coef, rail_cols, row, u):
+    """Wheel inputs into ``u``: per channel i at s + rail_x[i], (value, v·slope) = the
+    rail table row · rail_coef[i] into columns rail_cols[i]; ``row`` is scratch."""
+    rail_row = row[:rails.shape[1]]
+    for i in range(rail_x.size):
+        _row(rails, s + rail_x[i], rail_row)
+        value = slope = 0.0
+        for j in range(rails.shape[1]):
+            value += rail_row[j] * rail_coef[i, 0, j]
+            slope += rail_row[j] * rail_coef[i, 1, j]
+        u[rail_cols[i, 0]], u[rail_cols[i, 1]] = value, v * slope
+
+
+@numba.njit(cache=True)
+def _advance(plant, xi, xi_next, u, y):
+    """y = Cξ + Du, then ξ ← Φξ + Γu (``plant`` = [[Φ, Γ], [C, D]])."""
+    n, p, m = xi.size, y.size, u.size
+    for i in range(p):
+        acc = 0.0
+        for j in range(n):
+            acc += plant[n + i, j] * xi[j]
+        for j in range(m):
+            acc += plant[n + i, n + j] * u[j]
+        y[i] = acc
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += plant[i, j] * xi[j]
+        for j in range(m):
+            acc += plant[i, n + j] * u[j]
+        xi_next[i] = acc
+    xi[:] = xi_next
+
+
+@numba.njit(cache=True)
+def _vertical_step(state, rails, rail_x, rail_coef, rail_cols, row, u, plant, xi, xi_next, y):
+    """The vertical car at the car's current s and v: its outputs ``y``, then advance."""
+    _rail_inputs(rails, state[POSITION], state[SPEED], rail_x, rail_coef, rail_cols, row, u)
+    _advance(plant, xi, xi_next, u, y)
+
+
+@numba.njit(cache=True)
 def _inputs(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rail_cols,
             bolster_cols, servo, integral, previous, frame, track_row, row, u):
     """Fill ``u`` for the current s, v, a and servo states; the frame's a_t, ω and yaw rate
@@ -95,14 +138,7 @@ def _inputs(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rai
         if j == 0:
             track_row[:] = row
     state[INTEGRATING] = 1.0
-    rail_row = row[:rails.shape[1]]
-    for i in range(rail_x.size):
-        _row(rails, s + rail_x[i], rail_row)
-        value = slope = 0.0
-        for j in range(rails.shape[1]):
-            value += rail_row[j] * rail_coef[i, 0, j]
-            slope += rail_row[j] * rail_coef[i, 1, j]
-        u[rail_cols[i, 0]], u[rail_cols[i, 1]] = value, v * slope
+    _rail_inputs(rails, s, v, rail_x, rail_coef, rail_cols, row, u)
     for j in range(bolster_cols.shape[0]):
         u[bolster_cols[j, 0]], u[bolster_cols[j, 1]] = servo[0, j], servo[1, j]
 
@@ -116,27 +152,12 @@ def _step(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rail_
     the line."""
     _inputs(state, par, track, rails, bodies, frame_cols, rail_x, rail_coef, rail_cols,
             bolster_cols, servo, integral, previous, frame, track_row, row, u)
-    n, p, m = xi.size, y.size, u.size
-    for i in range(n):
+    for i in range(xi.size):
         acc = xi[i]
-        for j in range(m):
+        for j in range(u.size):
             acc += shift[i, j] * u[j]
         x[i] = acc
-    for i in range(p):
-        acc = 0.0
-        for j in range(n):
-            acc += plant[n + i, j] * xi[j]
-        for j in range(m):
-            acc += plant[n + i, n + j] * u[j]
-        y[i] = acc
-    for i in range(n):
-        acc = 0.0
-        for j in range(n):
-            acc += plant[i, j] * xi[j]
-        for j in range(m):
-            acc += plant[i, n + j] * u[j]
-        xi_next[i] = acc
-    xi[:] = xi_next
+    _advance(plant, xi, xi_next, u, y)
     s, v, dt = state[POSITION], state[SPEED], par[DT]
     if follow_line:
         _row(track, s, row)
@@ -164,13 +185,68 @@ def _ahead(track, s0, ds, G, out):
         out[2, i] = row[LINE_SPEED]
 
 
+VERTICAL_OUTPUTS = ("floor_az", "seat_az", "body_z", "body_pitch", "body_z_rate",
+                    "body_pitch_rate")
+
+
+class VerticalCar:
+    """The car's vertical motion: a two-bogie-vertical vehicle (17 DOF; the tilting car's
+    ``vertical`` file) on the rail heights of the same irregularities, stepped at the same
+    s and v by `RealtimeCar.step`. ``rails``: the tilting car's rail table (its columns
+    2–5: vertical profile z_v, its slope, cross level c, its slope; z_left = z_v − c/2,
+    z_right = z_v + c/2). After a step ``y`` holds `VERTICAL_OUTPUTS` of the instant just
+    left: the car body floor's vertical acceleration (m/s², z up, g not included) at the
+    car centre and under the driver's seat (``seat_x``, m ahead of the centre), the car
+    body's bounce (m) and pitch (rad, about y left: nose down positive) relative to the
+    track, and their rates."""
+
+    def __init__(self, vehicle, seat_x: float, dt: float, rails: np.ndarray):
+        model = assemble(vehicle.description)
+        check(model)
+        z = next(b.cg[2] for b in model.description.bodies if b.name == "car_body")
+        outputs = [Output("floor_az", "acceleration", "car_body", (0.0, 0.0, z), "z"),
+                   Output("seat_az", "acceleration", "car_body", (seat_x, 0.0, z), "z"),
+                   Output("body_z", "displacement", "car_body", (0.0, 0.0, z), "z"),
+                   Output("body_pitch", "rotation", "car_body", direction="y"),
+                   Output("body_z_rate", "velocity", "car_body", (0.0, 0.0, z), "z"),
+                   Output("body_pitch_rate", "angular_velocity", "car_body", direction="y")]
+        system = state_space(model, outputs, forces=False)
+        self.vehicle, self.plant = vehicle, discretize(system, dt)
+        d = self.plant
+        inputs = list(system.inputs)
+        coef, xs, cols = [], [], []
+        for channel in model.inputs:
+            half = -0.5 if channel.rail == "left" else 0.5  # of the cross level
+            cv, cs = np.zeros(7), np.zeros(7)
+            cv[2], cv[4], cs[3], cs[5] = 1.0, half, 1.0, half
+            coef.append((cv, cs))
+            xs.append(channel.x)
+            cols.append((inputs.index(f"w:{channel.name}"), inputs.index(f"wdot:{channel.name}")))
+        self.u, self.y = np.zeros(len(inputs)), np.zeros(len(outputs))
+        self.xi = np.zeros(d.n_states)
+        self._args = (rails, np.array(xs), np.array(coef), np.array(cols, dtype=np.intp),
+                      np.zeros(7), self.u, np.block([[d.Phi, d.Gamma], [d.C, d.D]]), self.xi,
+                      np.zeros(d.n_states), self.y)
+
+    def reset(self, state: np.ndarray) -> None:
+        """At rest on the rails at the car's position (``state`` of `RealtimeCar`)."""
+        rails, rail_x, rail_coef, rail_cols, row, u = self._args[:6]
+        _rail_inputs(rails, state[POSITION], 0.0, rail_x, rail_coef, rail_cols, row, u)
+        self.xi[:] = self.plant.shifted(self.plant.equilibrium(u), u)
+        self.y[:] = 0.0
+
+    def step(self, state: np.ndarray) -> None:
+        _vertical_step(state, *self._args)
+
+
 class RealtimeCar:
     """The car: ``step(commands)`` advances one step of ``dt`` with bolster commands (rad).
 
     After a step: ``y`` (outputs, by `names`) and ``x`` (state [q, q̇]) are those of the
     instant just left, as are ``frame`` (rows a_t (m/s²), ω (rad/s), yaw rate (rad/s) of
     the track frame per body) and ``track_row`` (the track table at the car centre);
-    ``s``, ``v``, ``a``, ``t`` are the new instant's."""
+    ``s``, ``v``, ``a``, ``t`` are the new instant's. ``vertical``: the `VerticalCar`
+    stepped alongside when the vehicle file names one (``vertical``), else None."""
 
     def __init__(self, scenario: CurvingScenario, base: Path | None, dt: float,
                  start_speed: float | None = None):
@@ -203,6 +279,13 @@ class RealtimeCar:
             if self.tilting else []
         self._build_track(line)
         self._build_rails(model, inputs, scenario)
+        self.vertical = None
+        if vehicle.vertical is not None:
+            vertical = load(vehicle.vertical, Path(vehicle.path).parent)
+            if vertical.description.frame != ():
+                raise InputError(f"{vertical.name!r} is not of layout 'two-bogie-vertical'",
+                                 source=vehicle.path, key="vertical")
+            self.vertical = VerticalCar(vertical, geo.car_length / 2 - SEAT[0], dt, self.rails)
         tp = self.params.tilt
         self.spec = ServoSpec(tp.bandwidth_hz, tp.damping_ratio, math.radians(tp.max_angle_deg),
                               math.radians(tp.max_rate_deg_s), tp.max_torque)
@@ -320,11 +403,15 @@ class RealtimeCar:
         self.xi[:] = self.plant.shifted(x0, self.u)
         self.x[:] = x0
         self.y[:] = 0.0
+        if self.vertical is not None:
+            self.vertical.reset(self.state)
 
     def step(self, commands, stopped: bool = False, follow_line: bool = False) -> None:
         """One step with bolster ``commands`` (rad, front and rear): outputs ``y`` and state
         ``x`` at the current instant, then advance. ``follow_line``: the speed target is
         the line speed at the car centre; ``stopped``: brake to a halt."""
+        if self.vertical is not None:  # at this instant's s and v, before the car moves on
+            self.vertical.step(self.state)
         _step(*self._step_args, bool(stopped), bool(follow_line))
         for (state, hits, torque), command in zip(self._servos, commands):
             servo_step(self._servo_params, state, hits, float(command), torque)

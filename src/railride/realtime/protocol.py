@@ -28,7 +28,7 @@ from enum import IntEnum
 from typing import NamedTuple
 
 MAGIC = b"TTXS"
-VERSION = 2  # 2: VEHICLE_STATE.body_ay
+VERSION = 2  # 2: VEHICLE_STATE.body_ay, body_az, car_body_vertical
 HEADER = struct.Struct("<4sHHIIQd")
 HEADER_SIZE = HEADER.size  # 32
 MAX_DATAGRAM = 1472  # bytes: one Ethernet frame without IP fragmentation
@@ -109,6 +109,7 @@ class VehicleFlag(IntEnum):
     TCU_EXTERNAL = 8
     TCU_TIMEOUT = 16  # no tilt command within the timeout: tilt returning to centre
     END_OF_LINE = 32
+    VERTICAL = 64  # the vertical car runs: body_az, car_body_vertical and the seat's heave and pitch
 
 
 class MotionFlag(IntEnum):
@@ -148,6 +149,11 @@ LAYOUTS: dict[MsgType, dict[str, tuple]] = {
         "seat_attitude": _f("d", "rad", "absolute car body roll, pitch, yaw (heading)", 3),
         "body_ay": _f("d", "m/s²", "car body floor lateral specific force at the car centre "
                                    "(y left), where EN 12299 measures"),
+        "body_az": _f("d", "m/s²", "car body floor vertical acceleration at the car centre "
+                                   "(z up, g not included; the vertical car)"),
+        "car_body_vertical": _f("d", "m, rad, m/s, rad/s", "car body bounce and pitch (about y "
+                                "left, nose down positive) relative to the track, then their "
+                                "rates (the vertical car)", 4),
         "flags": _f("I", "", "VehicleFlag bits"),
     },
     MsgType.TRACK_PREVIEW: {

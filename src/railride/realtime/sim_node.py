@@ -97,11 +97,12 @@ def _sensor_payload(s, v, x, y, frame, servo, rows, out):
 
 @numba.njit(cache=True)
 def _state_payload(state, x, y, frame, track_row, track_cols, servo, body_rows, y_rows,
-                   constants, out):
+                   vertical, constants, out):
     """VEHICLE_STATE float64 fields into ``out`` from the car's arrays (``state``: s, v, a
     at `POSITION`, `SPEED`, `ACCEL`). ``track_cols``: columns of the curvature, cant,
     gradient and heading in ``track_row``; ``body_rows``: x rows of the car body, front
     and rear bogie (y, roll, yaw, rates); ``y_rows``: y rows of seat_ay and floor_ay;
+    ``vertical``: the vertical car's outputs (`VERTICAL_OUTPUTS`; zeros without one);
     ``constants``: the line's start km (`Line.km`), rail spacing G (m), gravity g (m/s²)."""
     s, v, a = state[POSITION], state[SPEED], state[ACCEL]
     start_km, G, g = constants[0], constants[1], constants[2]
@@ -117,11 +118,16 @@ def _state_payload(state, x, y, frame, track_row, track_cols, servo, body_rows, 
         out[25 + j] = servo[0, j] if j < servo.shape[1] else 0.0
     roll = -cant + out[8]  # absolute: the track plane rolls by −φ_t
     lateral = -v * v * k  # cab axes, y right: centripetal acceleration
-    out[27], out[28] = a + g * grade, -y[y_rows[0]]  # seat specific force, cab axes
-    out[29] = -(lateral * math.sin(roll) + g * math.cos(roll))
-    out[30], out[31], out[32] = frame[1, 0] + out[11], 0.0, -(frame[2, 0] + out[12])  # p, q, r
-    out[33], out[34], out[35] = roll, math.atan(grade), -(heading + out[9])  # attitude
+    pitch = vertical[3]  # car body, about y left: nose down positive
+    # seat specific force, cab axes (x forward, y right, z down)
+    out[27], out[28] = a + g * (grade - pitch), -y[y_rows[0]]
+    out[29] = -(lateral * math.sin(roll) + g * math.cos(roll)) - vertical[1]
+    out[30], out[31], out[32] = frame[1, 0] + out[11], -vertical[5], -(frame[2, 0] + out[12])  # p, q, r
+    out[33], out[34], out[35] = roll, math.atan(grade) - pitch, -(heading + out[9])  # attitude
     out[36] = y[y_rows[1]]  # floor, car centre, y left
+    out[37] = vertical[0]  # floor, car centre, z up
+    for i in range(4):
+        out[38 + i] = vertical[2 + i]
 
 
 class SimNode:
@@ -170,6 +176,7 @@ class SimNode:
                                       car.body_rows["bogie_1"][4], car.body_rows["car_body"][4]])
         self._body_rows = np.array([car.body_rows[b] for b in ("car_body", "bogie_1", "bogie_2")])
         self._state_y_rows = np.array([rows["seat_ay"], rows["floor_ay"]])
+        self._vertical = car.vertical.y if car.vertical is not None else np.zeros(6)
         self._write_sensor()  # compile or load the payload writers now, not in the loop
         self._write_state()
         self._write_preview()
@@ -270,14 +277,15 @@ class SimNode:
         """The VEHICLE_STATE payload, written into the link's datagram."""
         car = self.car
         _state_payload(car.state, car.x, car.y, car.frame, car.track_row, TRACK_COLS, car.servo,
-                       self._body_rows, self._state_y_rows, self._state_constants,
-                       self._state_out)
+                       self._body_rows, self._state_y_rows, self._vertical,
+                       self._state_constants, self._state_out)
         self._state_flags[0] = (
             (VehicleFlag.RUNNING if self.running else 0) | (VehicleFlag.PAUSED if self.paused else 0)
             | (VehicleFlag.TILT_ENABLED if self.tilt_enabled else 0)
             | (VehicleFlag.TCU_EXTERNAL if self.external else 0)
             | (VehicleFlag.TCU_TIMEOUT if self.timed_out else 0)
-            | (VehicleFlag.END_OF_LINE if self._state_out[0] >= car.s_end - 2.0 else 0))
+            | (VehicleFlag.END_OF_LINE if self._state_out[0] >= car.s_end - 2.0 else 0)
+            | (VehicleFlag.VERTICAL if car.vertical is not None else 0))
 
     def _write_preview(self) -> None:
         """The TRACK_PREVIEW payload, written into the link's datagram."""

@@ -25,6 +25,7 @@ class _Header(BaseModel):
     layout: str
     title: str = ""
     notes: list[str] = []
+    vertical: str | None = None
     sources: dict[str, str]
 
 
@@ -39,6 +40,7 @@ class Vehicle:
     sources: dict[str, str]
     notes: tuple[str, ...]
     description: ModelDescription
+    vertical: str | None = None  # a two-bogie-vertical file for this car's vertical motion
 
 
 def shipped() -> list[str]:
@@ -108,7 +110,7 @@ def load(name_or_path: str, relative_to: Path | None = None,
                          key=f"sources.{unknown[0]}")
     description = build(parameters, header.name, source)
     return Vehicle(header.name, header.title, source, parameters, header.sources, notes,
-                   description)
+                   description, header.vertical)
 
 
 def _parameter_keys(model: BaseModel, prefix: str = ""):
