@@ -11,7 +11,7 @@ from hypothesis import given, settings, strategies as st
 
 from railride.errors import InputError
 from railride.motion import stewart
-from railride.motion.node import command_message, seat_inputs, status_message
+from railride.motion.node import STATES, command_message, seat_inputs, status_message
 from railride.motion.platform import GRAVITY, PLATFORMS, load_platform
 from railride.motion.safety import MotionBase, State
 from railride.motion.washout import WASHOUTS, Washout, load_washout, platform_specific_force
@@ -210,6 +210,25 @@ def test_protocol_axes_and_round_trip():
     assert message.lengths == pytest.approx(tuple(c.lengths))
     _, status = pr.decode(pr.encode(status_message(c), 1, 7, 0, 0.0))
     assert status.state == pr.MotionState.RUNNING
+
+
+def test_status_reports_engaging_and_parking():
+    """MOTION_STATUS carries every state of the base (stale as RUNNING with STALE_INPUT)."""
+    base = MotionBase(PLATFORM, SPEC)
+    base.engage()
+    seen = []
+    t = 0.0
+    for phase in ("engage", "park"):
+        if phase == "park":
+            base.park()
+        for _ in range(3):
+            base.feed(t, REST, np.zeros(3))
+            _, status = pr.decode(pr.encode(status_message(base.step(t)), 1, 7, 0, 0.0))
+            seen.append(status.state)
+            t += base.dt
+    assert seen[:3] == [pr.MotionState.ENGAGING] * 3 and seen[3:] == [pr.MotionState.PARKING] * 3
+    assert set(STATES) == set(State)
+    assert len(set(STATES.values())) == len(State) - 1  # only STALE shares (RUNNING)
 
 
 def edited(tmp_path, source, old, new):

@@ -22,9 +22,9 @@ from railride.realtime import protocol as pr
 
 CAB = np.array([1.0, -1.0, -1.0])  # vector components, package ↔ cab axes
 CAB_POSE = np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
-STATES = {State.PARKED: pr.MotionState.PARKED, State.ENGAGING: pr.MotionState.ENGAGED,
+STATES = {State.PARKED: pr.MotionState.PARKED, State.ENGAGING: pr.MotionState.ENGAGING,
           State.RUNNING: pr.MotionState.RUNNING, State.STALE: pr.MotionState.RUNNING,
-          State.PARKING: pr.MotionState.ENGAGED, State.FAULT: pr.MotionState.FAULT}
+          State.PARKING: pr.MotionState.PARKING, State.FAULT: pr.MotionState.FAULT}
 REQUEST = {State.PARKED: pr.MotionState.PARKED, State.ENGAGING: pr.MotionState.ENGAGED,
            State.RUNNING: pr.MotionState.RUNNING, State.STALE: pr.MotionState.RUNNING,
            State.PARKING: pr.MotionState.ENGAGED, State.FAULT: pr.MotionState.ENGAGED}

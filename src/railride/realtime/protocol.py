@@ -75,9 +75,11 @@ class MotionState(IntEnum):
     """State of the motion base (MOTION_STATUS.state)."""
 
     PARKED = 0
-    ENGAGED = 1
+    ENGAGED = 1  # (a request: engage; the base reports ENGAGING, then RUNNING)
     RUNNING = 2
     FAULT = 3
+    ENGAGING = 4  # moving from park to neutral
+    PARKING = 5  # moving to park
 
 
 class Action(IntEnum):
