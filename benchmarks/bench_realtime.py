@@ -58,8 +58,10 @@ def _probe(seconds: float, period: float) -> None:
         t0 = now_ns()
         stats.add(now_ns() - t0, late)
     summary = stats.summary()
+    late = {f"share_late_{ms}ms_or_more": round(stats.lateness.share_at_least(ms * 1_000_000), 5)
+            for ms in (1, 10, 50)}
     print(json.dumps({"scheduling": describe_scheduling(scheduling),
-                      "lateness_us": summary["lateness_us"], "overruns": summary["overruns"],
+                      "lateness_us": summary["lateness_us"], "overruns": summary["overruns"], **late,
                       "slips": pacer.slips, "sleep_overshoot_us": pacer.overshoot.summary()}))
 
 

@@ -43,6 +43,9 @@ def test_durations_percentiles_to_the_bin():
         assert exact - resolution <= s[key] <= exact
     assert s["max"] == ns.max() / 1e3 and s["n"] == ns.size
     assert Durations().summary() == {}
+    for edge in (0, 1000, 250_000, 9_999_000, 10_000_000, 50_000_000, 3_000_000_000):
+        assert durations.share_at_least(edge) == np.mean(ns >= edge)
+    assert Durations().share_at_least(1000) == 0.0
 
 
 def test_pacer_runs_early_work_before_each_tick():

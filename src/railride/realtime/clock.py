@@ -104,6 +104,15 @@ class Durations:
         i = int(np.searchsorted(cumulative, q * self.n))
         return float(i) if i < FINE_BINS else float((i - FINE_BINS + FINE_BINS // 1000) * 1000)
 
+    def share_at_least(self, ns: int) -> float:
+        """Share of the durations ≥ ``ns`` (exact on the bins' edges: whole µs below
+        10 ms, whole ms above); 0 if none."""
+        if not self.n:
+            return 0.0
+        i = ns // 1000 if ns < 1000 * FINE_BINS else FINE_BINS + ns // 1_000_000 - FINE_BINS // 1000
+        counts = np.frombuffer(self.counts, dtype=np.int64)
+        return float(counts[min(i, counts.size):].sum() / self.n)
+
     def summary(self) -> dict:
         """p50, p99, max (µs) and the count; empty if none."""
         if not self.n:
