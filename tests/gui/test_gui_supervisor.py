@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import time
 import tomllib
 from pathlib import Path
 
@@ -44,3 +47,38 @@ def test_commands_wire_the_gateway_port(tmp_path):
     without = processes.commands(None, motion=False, internal_tcu=False, duration=None)
     assert list(without) == ["tcu", "sim"] and "127.0.0.1:47302" not in without["sim"]
     processes.close()
+
+
+CHILD = """
+import signal, sys, time
+def stop(*_):
+    print("summary %s " + "x" * 50000, flush=True)
+    sys.exit(0)
+signal.signal(signal.SIGTERM, stop)
+print("ready", flush=True)
+while True:
+    time.sleep(0.05)
+"""
+
+
+def test_children_stop_one_at_a_time_dynamics_first(tmp_path):
+    """Each child prints a 50 kB summary line as it stops (longer than a pipe writes
+    atomically): stopped one after the other, dynamics first, recorder last, the lines
+    reach the shared pipe whole and in that order."""
+    out = tmp_path / "out.txt"
+    processes = Processes(Ports(47300), lambda *args: None, None, gui=False)
+    with out.open("w") as stdout:
+        def child(name):  # printing to one shared file, as the simulator's children do
+            return subprocess.Popen([sys.executable, "-c", CHILD % name], stdout=stdout)
+
+        processes.children = {name: child(name) for name in ("tcu", "motion", "sim")}
+        processes.recorder = child("record")
+        end = time.monotonic() + 30
+        while out.read_text().count("ready") < 4 and time.monotonic() < end:
+            time.sleep(0.05)  # every handler installed
+        processes.stop(recorder=True)
+    lines = [line for line in out.read_text().splitlines() if line != "ready"]
+    names = [line.split()[1] for line in lines]
+    assert names == ["sim", "motion", "tcu", "record"]
+    assert all(line == f"summary {name} " + "x" * 50000 for line, name in zip(lines, names))
+    assert processes.failures() == {}

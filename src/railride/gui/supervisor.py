@@ -149,21 +149,23 @@ class Processes:
         return sim is not None and not self._lock.locked() and sim.poll() is not None
 
     def stop(self, recorder: bool = False) -> None:
-        """SIGTERM to every child (and the recorder if asked: SIGINT may be ignored, as in
-        a process started in the background), then wait; kill stragglers."""
+        """Stop every child (and the recorder if asked) one after the other, the
+        dynamics server first, the recorder last: SIGTERM (SIGINT may be ignored, as in a
+        process started in the background), wait, kill after `STOP_TIMEOUT`. One at a
+        time, because each prints its summary line on the shared stdout as it stops, and
+        a line longer than a pipe's atomic write (4 kB; the dynamics server's is 5–6 kB)
+        could be interleaved with another's."""
         with self._lock:
-            children = dict(self.children)
+            children = dict(reversed(self.children.items()))  # started with the dynamics last
             if recorder and self.recorder is not None:
                 children["record"] = self.recorder
                 self.recorder = None
             self.children = {}
-            for child in children.values():
+            for name, child in children.items():
                 if child.poll() is None:
                     child.send_signal(signal.SIGTERM)
-            deadline = time.monotonic() + STOP_TIMEOUT
-            for name, child in children.items():
                 try:
-                    code = child.wait(timeout=max(deadline - time.monotonic(), 0.1))
+                    code = child.wait(timeout=STOP_TIMEOUT)
                 except subprocess.TimeoutExpired:
                     child.kill()
                     code = child.wait()
