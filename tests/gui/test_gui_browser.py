@@ -51,6 +51,9 @@ def test_page_loads_with_every_subsystem_in_the_status(gui, artifacts):
     bars = gui.execute_script("return document.querySelectorAll('#actuators .bar').length")
     assert bars == 6  # six actuator lengths against their limits
     assert gui.execute_script("return document.getElementById('r-km').textContent").startswith("10.")
+    flags = gui.execute_script("return document.getElementById('flags').textContent")
+    assert "running" in flags and "vertical car" in flags  # the TTX rides with ttx-vertical
+    wait_for(gui, "window.railride.latest.cz > 0", 20)  # a running vertical Cc from it
     gui.save_screenshot(str(artifacts / "gui.png"))
 
 

@@ -162,7 +162,7 @@ function addResult(r) {
 }
 
 // ---- readouts (every frame) ---------------------------------------------------------
-const FLAG_NAMES = [[1, 'running'], [2, 'paused'], [4, 'tilt on'], [8, 'TCU external'], [16, 'TCU timeout', 'warn'], [32, 'end of line', 'warn']];
+const FLAG_NAMES = [[1, 'running'], [2, 'paused'], [4, 'tilt on'], [8, 'TCU external'], [16, 'TCU timeout', 'warn'], [32, 'end of line', 'warn'], [64, 'vertical car']];
 
 // The sample whose readouts the previous frame updated counts as shown when the next frame
 // starts: the browser has painted the previous one by then.
