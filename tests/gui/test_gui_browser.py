@@ -108,35 +108,31 @@ def test_speed_setpoint_changes_the_simulated_speed(gui):
     wait_for(gui, f"window.railride.latest.v > {v1} + 0.5", 30)  # accelerating again
 
 
+def _refused(gui, field: str, value: str, button: str) -> str:
+    """Type ``value`` into input ``field``, press ``button``: the error banner's text,
+    once it names ``field``'s command."""
+    element = gui.find_element("id", field)
+    element.clear()
+    element.send_keys(value)
+    gui.find_element("id", button).click()
+    return wait_for(gui, "!document.getElementById('error').hidden && "
+                         f"document.getElementById('error').textContent.startsWith('{field}') && "
+                         "document.getElementById('error').textContent")
+
+
 def test_bad_commands_show_an_error_and_change_nothing(gui, artifacts):
-    speed = gui.find_element("id", "speed")
-    speed.clear()
-    speed.send_keys("400")
-    gui.find_element("id", "set-speed").click()
-    text = wait_for(gui, "!document.getElementById('error').hidden && document.getElementById('error').textContent")
+    text = _refused(gui, "speed", "400", "set-speed")
     assert "speed_kmh" in text and "above the line's speed limit of 130 km/h" in text
-    assert "invalid" in speed.get_attribute("class")
+    assert "invalid" in gui.find_element("id", "speed").get_attribute("class")
     assert "line" in gui.execute_script("return document.getElementById('following').textContent")
     gui.save_screenshot(str(artifacts / "gui-error.png"))
 
-    compensation = gui.find_element("id", "compensation")
-    compensation.clear()
-    compensation.send_keys("1.5")
-    gui.find_element("id", "set-compensation").click()
-    text = wait_for(gui, "document.getElementById('error').textContent.startsWith('compensation') "
-                         "&& document.getElementById('error').textContent")
-    assert "between 0 and 1" in text
-
-    line = gui.find_element("id", "line")
-    line.clear()
-    line.send_keys("no-such-line")
-    gui.find_element("id", "apply-scenario").click()
-    text = wait_for(gui, "document.getElementById('error').textContent.startsWith('line') "
-                         "&& document.getElementById('error').textContent")
-    assert "unknown line 'no-such-line'" in text
+    assert "between 0 and 1" in _refused(gui, "compensation", "1.5", "set-compensation")
+    assert "unknown line 'no-such-line'" in _refused(gui, "line", "no-such-line", "apply-scenario")
     samples = gui.execute_script("return window.railride.samples")
     time.sleep(1.0)
     assert gui.execute_script("return window.railride.samples") > samples  # still running
+    compensation = gui.find_element("id", "compensation")
     compensation.clear()
     compensation.send_keys("0.65")
     gui.find_element("id", "set-compensation").click()

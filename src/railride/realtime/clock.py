@@ -90,11 +90,16 @@ class Durations:
         self.counts = array("q", bytes(8 * (FINE_BINS + COARSE_BINS)))
         self.n = self.max_ns = 0
 
-    def add(self, ns: int) -> None:
+    @staticmethod
+    def _bin(ns: int) -> int:
+        """The bin holding ``ns``."""
         i = max(ns // 1000, 0)
         if i >= FINE_BINS:
             i = min(FINE_BINS + i // 1000 - FINE_BINS // 1000, FINE_BINS + COARSE_BINS - 1)
-        self.counts[i] += 1
+        return i
+
+    def add(self, ns: int) -> None:
+        self.counts[self._bin(ns)] += 1
         self.n += 1
         if ns > self.max_ns:
             self.max_ns = ns
@@ -109,9 +114,8 @@ class Durations:
         10 ms, whole ms above); 0 if none."""
         if not self.n:
             return 0.0
-        i = ns // 1000 if ns < 1000 * FINE_BINS else FINE_BINS + ns // 1_000_000 - FINE_BINS // 1000
         counts = np.frombuffer(self.counts, dtype=np.int64)
-        return float(counts[min(i, counts.size):].sum() / self.n)
+        return float(counts[self._bin(ns):].sum() / self.n)
 
     def summary(self) -> dict:
         """p50, p99, max (µs) and the count; empty if none."""
