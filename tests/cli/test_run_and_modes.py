@@ -12,24 +12,11 @@ import xarray as xr
 
 from railride.vehicles import resolve
 
-SHORT = """
-name = "short"
-vehicle = "seed-001"
-speeds = [30.0, 60.0]
-duration = 2.0
-time_step = 0.001
+from helpers.studies import bump_scenario
 
-[[irregularities]]
-type = "cosine_bump"
-height = 0.03
-length = 1.0
-
-[[outputs]]
-name = "car_body_centre"
-body = "car_body"
-at = [0.0, 0.0]
-quantities = ["displacement", "acceleration"]
-
+SHORT = (
+    bump_scenario("short", "[30.0, 60.0]")
+    + """
 [[outputs]]
 name = "sec"
 element = "secondary_1_left"
@@ -40,6 +27,7 @@ source = "seed 001 Table IV"
 channel = "car_body_centre_acceleration"
 wz = { "30" = 2.03, "60" = 1.62 }
 """
+)
 
 
 def railride(*args, cwd=None):

@@ -12,25 +12,13 @@ import xarray as xr
 
 from railride.scenario.run import run_file
 
+from helpers.studies import bump_scenario
+
 EXAMPLE = Path(__file__).parents[2] / "examples" / "seed-001-active.toml"
 
-SHORT = """
-name = "short-active"
-vehicle = "seed-001"
-speeds = [30.0, 60.0]
-duration = 2.0
-time_step = 0.001
-
-[[irregularities]]
-type = "cosine_bump"
-height = 0.03
-length = 1.0
-
-[[outputs]]
-name = "car_body_centre"
-body = "car_body"
-quantities = ["displacement", "acceleration"]
-
+SHORT = (
+    bump_scenario("short-active", "[30.0, 60.0]", at=False)
+    + """
 [control.actuators]
 force_limit = 20000.0
 bandwidth_hz = 10.0
@@ -50,6 +38,7 @@ kd = 0.0
 type = "lqr"
 weights = { acceleration = 100.0, stroke = 2500.0, force = 1.0e-8 }
 """
+)
 
 
 @pytest.fixture(scope="module")

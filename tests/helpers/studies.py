@@ -1,9 +1,14 @@
 """Study files shared by the studies tests: a short bump scenario, metrics, a 3 × 3 sweep."""
 
-SCENARIO = """
-name = "short-bump"
+
+def bump_scenario(name: str = "short-bump", speeds: str = "[20.0, 40.0]", at: bool = True) -> str:
+    """A 2 s run of seed-001 over the (1 − cos) bump of seed 001 (H = 0.03 m, L = 1 m) at
+    `speeds` (m/s, TOML list), the car-body centre's displacement and acceleration recorded."""
+    position = "at = [0.0, 0.0]\n" if at else ""
+    return f"""
+name = "{name}"
 vehicle = "seed-001"
-speeds = [20.0, 40.0]
+speeds = {speeds}
 duration = 2.0
 time_step = 0.001
 
@@ -15,9 +20,11 @@ length = 1.0
 [[outputs]]
 name = "car_body_centre"
 body = "car_body"
-at = [0.0, 0.0]
-quantities = ["displacement", "acceleration"]
+{position}quantities = ["displacement", "acceleration"]
 """
+
+
+SCENARIO = bump_scenario()
 
 METRICS = """
 [metrics]
