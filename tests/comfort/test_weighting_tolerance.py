@@ -9,6 +9,7 @@ import pytest
 from scipy import signal
 
 from railride.comfort import weighting as w
+from railride.comfort import weighting_design
 from railride.errors import InputError
 
 FS = 200.0
@@ -25,7 +26,7 @@ def planted(monkeypatch, deviation, name="Wk", fs=FS):
         _, h = signal.sosfreqz(w.digital_sos(key, fs, variant), worN=f, fs=fs)
         return np.abs(h) / (1.0 + deviation(np.asarray(f)))
 
-    monkeypatch.setattr(w, "weighting_factor", reference)
+    monkeypatch.setattr(weighting_design, "weighting_factor", reference)
     return w.tolerance_check(name, fs, points=600)
 
 
