@@ -70,7 +70,7 @@ def test_skirt_tolerance_on_both_sides_of_the_central_region(monkeypatch, value,
 @pytest.mark.parametrize("value,ok", [(-0.99, True), (0.25, True), (0.27, False)])
 def test_tail_tolerance(monkeypatch, value, ok):
     ft1 = FT_WHOLE_BODY[0]
-    check = planted(monkeypatch, lambda f: in_band(f, 0.0, ft1 * 0.999, value))
+    check = planted(monkeypatch, lambda f: in_band(f, 0.0, ft1 * 1.000001, value))  # ft1: tail
     assert check["ok"] is ok
     assert check["tails"] == pytest.approx((value, value), abs=1e-9)  # all of it planted
     assert check["skirts"] == pytest.approx((0.0, 0.0), abs=1e-9)

@@ -37,10 +37,13 @@ from railride.comfort.weighting_analog import (
     weighting_factor,
 )
 from railride.comfort.weighting_design import (
+    DESIGNS,
     TOLERANCE_CENTRAL,
     TOLERANCE_SKIRTS,
     TOLERANCE_TAILS,
     _design,
+    check_design,
+    checked_frequencies,
     tolerance_check,
 )
 from railride.errors import InputError
@@ -64,6 +67,8 @@ __all__ = [
     "analog_zpk",
     "apply_weighting",
     "canonical_name",
+    "check_design",
+    "checked_frequencies",
     "digital_sos",
     "minimum_rate",
     "parameters",
@@ -94,7 +99,6 @@ MINIMUM_RATE: dict[str, dict[str, float]] = {
         "Wf": 6.8,
     },
 }
-DESIGNS = tuple(MINIMUM_RATE)
 
 
 def minimum_rate(name: str, design: str = "matched") -> float:
@@ -125,11 +129,7 @@ def minimum_rate(name: str, design: str = "matched") -> float:
     >>> minimum_rate("Wb")
     127.0
     """
-    if design not in MINIMUM_RATE:
-        raise InputError(
-            f"unknown filter design {design!r}; expected one of {DESIGNS}", key="design"
-        )
-    return MINIMUM_RATE[design][canonical_name(name)]
+    return MINIMUM_RATE[check_design(design)][canonical_name(name)]
 
 
 def _check_rate(name: str, fs: float, design: str) -> float:

@@ -35,19 +35,38 @@ from railride.comfort.weighting_analog import (
     parameters,
     weighting_factor,
 )
+from railride.errors import InputError
 
 # ISO 8041-1 Table 5 tolerance on the weighting factor, as (lower, upper) relative deviation.
 TOLERANCE_CENTRAL = (-0.11, 0.12)
 TOLERANCE_SKIRTS = (-0.21, 0.26)
 TOLERANCE_TAILS = (-1.0, 0.26)
+DESIGNS = ("matched", "bilinear")
 
 
-def _bilinear_stage(
-    num: np.ndarray, den: np.ndarray, corner: float, fs: float, prewarp: bool
-) -> np.ndarray:
-    """One analog biquad -> one SOS row by the bilinear transform, pre-warped at `corner`."""
+def _bilinear_stage(num: np.ndarray, den: np.ndarray, corner: float, fs: float) -> np.ndarray:
+    """One analog biquad as one SOS row, by the bilinear transform pre-warped at its corner.
+
+    Parameters
+    ----------
+    num, den : ndarray, shape (≤ 3,) and (3,)
+        Numerator and denominator in powers of s (rad/s), highest first (`_stages`).
+    corner : float
+        Frequency (Hz) at which the digital response equals the analog one, when it is
+        below 0.45·fs; a higher corner (a low-pass corner of a rate below every
+        accepted one, reached through `tolerance_check` only) gets the plain map
+        s = 2·fs·(z − 1)/(z + 1), as the pre-warp tan(π·corner/fs) would turn negative
+        or infinite near and past fs/2.
+    fs : float
+        Sampling rate (Hz).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        b0, b1, b2, 1, a1, a2 (scipy.signal's sos row).
+    """
     c = 2.0 * fs
-    if prewarp and corner < 0.45 * fs:
+    if corner < 0.45 * fs:
         wd = TWO_PI * corner
         c = wd / math.tan(wd / (2.0 * fs))
     b, a = signal.bilinear(np.pad(num, (3 - len(num), 0)), den, fs=c / 2.0)
@@ -88,20 +107,43 @@ def _matched_lowpass_chain(
     return signal.zpk2sos(zeros, poles, gain)
 
 
+def check_design(design: str) -> str:
+    """The design name, if it is one of `DESIGNS`.
+
+    Parameters
+    ----------
+    design : str
+        "matched" or "bilinear".
+
+    Returns
+    -------
+    str
+        ``design``.
+
+    Raises
+    ------
+    InputError
+        Any other name (key "design").
+    """
+    if design not in DESIGNS:
+        raise InputError(
+            f"unknown filter design {design!r}; expected one of {DESIGNS}", key="design"
+        )
+    return design
+
+
 @lru_cache(maxsize=256)
 def _design(name: str, fs: float, variant: str, design: str) -> np.ndarray:
+    """Second-order sections (n, 6) of weighting ``name`` at ``fs`` (Hz), gain K in row 0."""
     p = parameters(name, variant)
     stages = _stages(p)
-    if design == "bilinear":
-        rows = [
-            _bilinear_stage(num, den, corner, fs, prewarp=True) for _, num, den, corner in stages
-        ]
-        sos = np.array(rows)
+    if check_design(design) == "bilinear":
+        sos = np.array([_bilinear_stage(num, den, corner, fs) for _, num, den, corner in stages])
     else:
         rows = [
-            _bilinear_stage(num, den, corner, fs, prewarp=True)
+            _bilinear_stage(num, den, corner, fs)
             for kind, num, den, corner in stages
-            if kind != "lowpass"
+            if kind in ("highpass", "step")
         ]
         lowpass = [st for st in stages if st[0] == "lowpass"]
         sos = np.vstack([np.array(rows), _matched_lowpass_chain(lowpass, p, name, fs)])
@@ -109,12 +151,51 @@ def _design(name: str, fs: float, variant: str, design: str) -> np.ndarray:
     return sos
 
 
+def checked_frequencies(name: str, fs: float, points: int) -> np.ndarray:
+    """The frequencies (Hz) at which `tolerance_check` compares a design with the analog form.
+
+    Parameters
+    ----------
+    name : str
+        Canonical weighting name (`canonical_name`).
+    fs : float
+        Sampling rate (Hz).
+    points : int
+        Log-spaced frequencies over ft1/10 … fs/2; another points // 3 are spaced linearly
+        over the top octave fs/4 … fs/2, where the log grid is sparse and the matched
+        design departs fastest, and the Table 4 transition frequencies ft1 … ft4 up to fs/2
+        are added, so that the check reads each region up to its edge.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Sorted, without repeats.
+
+    Examples
+    --------
+    >>> f = checked_frequencies("Wk", 200.0, 30)
+    >>> f.size, round(float(f[0]), 6), float(f[-1])
+    (42, 0.025119, 100.0)
+    """
+    ft = np.array(TRANSITION_FREQUENCIES[name])
+    return np.unique(
+        np.r_[
+            np.geomspace(ft[0] / 10.0, fs / 2.0, points),
+            np.linspace(fs / 4.0, fs / 2.0, points // 3),
+            ft[ft <= fs / 2.0],
+        ]
+    )
+
+
 def tolerance_check(
     name: str, fs: float, variant: str = "iso8041", design: str = "matched", points: int = 3000
 ) -> dict[str, Any]:
     """Relative deviation |H_digital|/|H_analog| − 1 per ISO 8041-1 region, and the verdict.
 
-    Works below the minimum rate too (that is how `MINIMUM_RATE` was found).
+    The regions are those of Table 4: central ft2 ≤ f ≤ ft3, tails f ≤ ft1 and f ≥ ft4,
+    skirts in between; each has its Table 5 tolerance (`TOLERANCE_CENTRAL`,
+    `TOLERANCE_SKIRTS`, `TOLERANCE_TAILS`). Works below the minimum rate too (that is how
+    `railride.comfort.weighting.MINIMUM_RATE` was found).
 
     Parameters
     ----------
@@ -123,31 +204,37 @@ def tolerance_check(
     fs : float
         Sampling rate (Hz).
     variant : str, default "iso8041"
-        Parameter set.
+        Parameter set (`parameters`); the digital design and the analog reference both
+        use it.
     design : {"matched", "bilinear"}, default "matched"
         Analog-to-digital design.
     points : int, default 3000
-        Frequencies checked, log-spaced over ft1/10 … fs/2.
+        Log-spaced frequencies over ft1/10 … fs/2 (`checked_frequencies`).
 
     Returns
     -------
     dict
-        "fs", "ok", "covered" (fs/2 ≥ ft3) and (min, max) deviations for "central",
-        "skirts" and "tails".
+        "fs" (Hz), "ok" (bool: covered and every region within its tolerance), "covered"
+        (fs/2 ≥ ft3), and for "central", "skirts" and "tails" the (min, max) relative
+        deviation, or None for a region no checked frequency falls in (the central region
+        when fs/2 < ft2).
+
+    Raises
+    ------
+    InputError
+        An unknown weighting, variant or design.
 
     Examples
     --------
     >>> tolerance_check("Wk", 400.0)["ok"]
     True
+    >>> tolerance_check("Wk", 1.0)["central"] is None
+    True
     """
     key = canonical_name(name)
     ft1, ft2, ft3, ft4 = TRANSITION_FREQUENCIES[key]
-    sos = _design(key, float(fs), variant, design).copy()
-    f = np.unique(
-        np.r_[
-            np.geomspace(ft1 / 10.0, fs / 2.0, points), np.linspace(fs / 4.0, fs / 2.0, points // 3)
-        ]
-    )
+    sos = _design(key, float(fs), variant, check_design(design)).copy()
+    f = checked_frequencies(key, fs, points)
     _, h = signal.sosfreqz(sos, worN=f, fs=fs)
     dev = np.abs(h) / weighting_factor(key, f, variant) - 1.0
     central = (f >= ft2) & (f <= ft3)
