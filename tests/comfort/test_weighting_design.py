@@ -172,3 +172,12 @@ def test_an_unknown_design_is_refused_by_the_check():
     with pytest.raises(InputError, match="unknown filter design 'butter'") as err:
         w.tolerance_check("Wk", 400.0, design="butter")
     assert err.value.key == "design"
+
+
+@pytest.mark.parametrize("fs", [0.8, 1.0, 1.6, 3.0, 10.0])
+def test_wf_is_within_table_5_at_its_own_low_rates(fs):
+    # Wf (motion sickness, 0.08-0.63 Hz) is accepted from 0.8 Hz: fs/2 ≥ ft3 = 10^-0.4 Hz
+    check = w.tolerance_check("Wf", fs)
+    assert check["ok"] and check["covered"], check
+    low, high = check["central"]
+    assert -0.11 <= low and high <= 0.12

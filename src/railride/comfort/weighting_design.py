@@ -29,7 +29,6 @@ from scipy import signal
 from railride.comfort.weighting_analog import (
     TRANSITION_FREQUENCIES,
     TWO_PI,
-    WeightingParameters,
     _stages,
     canonical_name,
     parameters,
@@ -75,11 +74,28 @@ def _bilinear_stage(num: np.ndarray, den: np.ndarray, corner: float, fs: float) 
 
 def _matched_lowpass_chain(
     stages: list[tuple[str, np.ndarray, np.ndarray, float]],
-    p: WeightingParameters,
     name: str,
     fs: float,
 ) -> np.ndarray:
-    """SOS rows for the product of the low-pass stages: matched-z poles, LSQ-fitted zeros."""
+    """SOS rows for the product of the low-pass stages: matched-z poles, LSQ-fitted zeros.
+
+    Parameters
+    ----------
+    stages : list of (kind, num, den, corner)
+        The "lowpass" stages of `_stages` (H_l, and H_t where it exists), every one of
+        unit gain at 0 Hz; polynomials in s (rad/s).
+    name : str
+        Canonical weighting name: its Table 4 frequencies set the fit grid ft1/10 … fs/2
+        (600 log-spaced points) and the central region weighted ×10.
+    fs : float
+        Sampling rate (Hz).
+
+    Returns
+    -------
+    ndarray, shape (n_sections, 6)
+        The poles exp(p/fs) of every stage and the minimum-phase zeros whose squared
+        magnitude fits |H_l·H_t|² in relative error; unit gain at 0 Hz.
+    """
     ft1, ft2, ft3, _ = TRANSITION_FREQUENCIES[name]
     analog_poles = np.concatenate([np.roots(den) for _, _, den, _ in stages])
     poles = np.exp(analog_poles / fs)
@@ -91,8 +107,7 @@ def _matched_lowpass_chain(
     h_analog = np.ones_like(s)
     for _, num, den, _ in stages:
         h_analog = h_analog * np.polyval(num, s) / np.polyval(den, s)
-    z_inv = np.exp(-1j * theta)
-    target = np.abs(h_analog) ** 2 * np.abs(np.polyval(a[::-1], z_inv)) ** 2
+    target = np.abs(h_analog * np.polyval(a, np.exp(1j * theta))) ** 2  # |H_a(jω)·A(e^jθ)|²
     dc_target = a.sum() ** 2  # every low-pass stage has unit gain at DC
     # |B(e^jθ)|² = c0 + Σ_k c_k cos kθ, with c0 fixed by the DC value; relative-error LSQ.
     cosines = np.cos(np.outer(theta, np.arange(1, m + 1)))
@@ -146,7 +161,7 @@ def _design(name: str, fs: float, variant: str, design: str) -> np.ndarray:
             if kind in ("highpass", "step")
         ]
         lowpass = [st for st in stages if st[0] == "lowpass"]
-        sos = np.vstack([np.array(rows), _matched_lowpass_chain(lowpass, p, name, fs)])
+        sos = np.vstack([np.array(rows), _matched_lowpass_chain(lowpass, name, fs)])
     sos[0, :3] *= p.k
     return sos
 
