@@ -9,6 +9,7 @@ import pytest
 from scipy import signal
 
 from railride.comfort import weighting as w
+from railride.comfort import weighting_design
 from railride.errors import InputError
 
 FS = 200.0
@@ -25,7 +26,7 @@ def planted(monkeypatch, deviation, name="Wk", fs=FS):
         _, h = signal.sosfreqz(w.digital_sos(key, fs, variant), worN=f, fs=fs)
         return np.abs(h) / (1.0 + deviation(np.asarray(f)))
 
-    monkeypatch.setattr(w, "weighting_factor", reference)
+    monkeypatch.setattr(weighting_design, "weighting_factor", reference)
     return w.tolerance_check(name, fs, points=600)
 
 
@@ -69,7 +70,7 @@ def test_skirt_tolerance_on_both_sides_of_the_central_region(monkeypatch, value,
 @pytest.mark.parametrize("value,ok", [(-0.99, True), (0.25, True), (0.27, False)])
 def test_tail_tolerance(monkeypatch, value, ok):
     ft1 = FT_WHOLE_BODY[0]
-    check = planted(monkeypatch, lambda f: in_band(f, 0.0, ft1 * 0.999, value))
+    check = planted(monkeypatch, lambda f: in_band(f, 0.0, ft1 * 1.000001, value))  # ft1: tail
     assert check["ok"] is ok
     assert check["tails"] == pytest.approx((value, value), abs=1e-9)  # all of it planted
     assert check["skirts"] == pytest.approx((0.0, 0.0), abs=1e-9)
