@@ -9,6 +9,7 @@ import struct
 
 import pytest
 
+from railride.realtime import layouts
 from railride.realtime import protocol as p
 
 # TILT_COMMAND as docs/protocol.md lays it out: the 32-byte header, then echo_seq u32,
@@ -110,7 +111,7 @@ def test_bounds_and_slots_of_a_layout_written_out():
     slots, enums = p._slots(p.MsgType.MOTION_STATUS)
     assert [s[1:] for s in slots] == [(0, 1), (1, 1), (2, 6), (8, 1), (9, 6)]
     assert enums == ((0, "state", p.MotionState),)
-    assert p._f("d", "m", "position") == ("d", 1, "m", "position", None)
+    assert layouts._f("d", "m", "position") == ("d", 1, "m", "position", None)
 
 
 def test_bounds_with_the_wrong_number_of_pairs_are_refused(monkeypatch):

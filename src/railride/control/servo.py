@@ -93,7 +93,9 @@ class TiltServo:
 
 
 @njit(cache=True)
-def servo_step(params, state, counts, command, torques):
+def servo_step(
+    params: np.ndarray, state: np.ndarray, counts: np.ndarray, command: float, torques: np.ndarray
+) -> None:
     """One step of every servo in ``state`` (3, n) in place; ``counts`` += limit hits."""
     a00, a01, b0, a10, a11, b1, max_angle, max_step, max_torque = params
     target = command

@@ -21,6 +21,8 @@ import ctypes.util
 import os
 import time
 from array import array
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -51,7 +53,7 @@ class Pacer:
         """Put the next tick at now."""
         self.next_ns = now_ns()
 
-    def wait(self, early=None) -> int:
+    def wait(self, early: Callable[[], object] | None = None) -> int:
         """Block until the next tick; its lateness (ns) when it returns. ``early()``, if
         given, runs when the sleep ends, before the spin: work for the tick that can be
         done ahead of it (its duration in `early_ns`)."""
@@ -86,7 +88,7 @@ class Durations:
     below 10 ms, per ms above; percentiles to that resolution (rounded down), the exact
     maximum."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.counts = array("q", bytes(8 * (FINE_BINS + COARSE_BINS)))
         self.n = self.max_ns = 0
 
@@ -117,7 +119,7 @@ class Durations:
         counts = np.frombuffer(self.counts, dtype=np.int64)
         return float(counts[self._bin(ns) :].sum() / self.n)
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, float]:
         """p50, p99, max (µs) and the count; empty if none."""
         if not self.n:
             return {}
@@ -182,9 +184,10 @@ class StepStats:
         n = min(self.steps, len(self._recent[0]))
         if not n:
             return 0.0, 0.0
-        return tuple(max(values[:n]) / 1e9 for values in self._recent)
+        compute, lateness = (max(values[:n]) / 1e9 for values in self._recent)
+        return compute, lateness
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """Percentiles (µs) after warm-up, overrun and deadline-miss counts, and the share
         of the ticks after warm-up that started ≥ 1, 10 and 50 ms late (`LATE_MS`)."""
         return {
@@ -201,7 +204,7 @@ class StepStats:
         }
 
 
-def _libc():
+def _libc() -> ctypes.CDLL:
     return ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
 
 
@@ -233,7 +236,7 @@ def _hold_cpu_latency() -> str | None:
     return None
 
 
-def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dict:
+def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dict[str, Any]:
     """Real-time scheduling for this process, as far as it is permitted: SCHED_FIFO at
     ``priority``, all memory locked (mlockall: no page faults in the loop) and CPU idle
     states held at 0 µs wake-up latency while the process lives (it costs the idle CPUs
@@ -243,13 +246,14 @@ def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dic
         _libc().prctl(_PR_SET_TIMERSLACK, TIMER_SLACK_NS, 0, 0, 0)
     except AttributeError:  # no prctl: not Linux
         pass
-    applied = {
+    refusals: dict[str, str] = {}
+    applied: dict[str, Any] = {
         "requested": enable,
         "policy": "SCHED_OTHER",
         "priority": 0,
         "memory_locked": False,
         "cpu_latency_held": False,
-        "refused": {},
+        "refused": refusals,
     }
     if not enable:
         return applied
@@ -257,21 +261,21 @@ def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dic
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
         applied["policy"], applied["priority"] = "SCHED_FIFO", priority
     except (OSError, AttributeError) as exc:  # EPERM without CAP_SYS_NICE; not on every OS
-        applied["refused"]["policy"] = str(exc)
+        refusals["policy"] = str(exc)
     refused = _lock_memory()
     if refused is None:
         applied["memory_locked"] = True
     else:
-        applied["refused"]["mlockall"] = refused
+        refusals["mlockall"] = refused
     refused = _hold_cpu_latency()
     if refused is None:
         applied["cpu_latency_held"] = True
     else:
-        applied["refused"]["cpu_dma_latency"] = refused
+        refusals["cpu_dma_latency"] = refused
     return applied
 
 
-def describe_scheduling(applied: dict) -> str:
+def describe_scheduling(applied: dict[str, Any]) -> str:
     """One line for the log: the policy, the memory lock and what was refused."""
     text = f"{applied['policy']}" + (
         f" priority {applied['priority']}" if applied["priority"] else ""

@@ -24,6 +24,7 @@ import hmac
 import os
 import select
 import socket
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,7 +36,9 @@ from railride.realtime.protocol import (
     MAX_DATAGRAM,
     SIZES,
     VERSION,
+    Datagram,
     Header,
+    Message,
     MsgType,
     ProtocolError,
     decode,
@@ -50,6 +53,7 @@ RECEIVED = {t: f"recv_{t.name}" for t in MsgType}
 TAG_SIZE = 16  # bytes: HMAC-SHA256 truncated to 128 bits (as RFC 4868's HMAC-SHA-256-128)
 KEY_MIN = 16  # bytes a key file must hold
 POLL_LIMIT = 512  # datagrams taken per poll at most: a flood cannot hold a node in its drain
+Destinations = Iterable[tuple[str, int]]  # (host, port) of each receiver
 
 
 def read_key(path: str | Path) -> bytes:
@@ -77,15 +81,15 @@ class Signer:
     def __init__(self, key: bytes):
         self._mac = hmac.new(key, digestmod=hashlib.sha256)
 
-    def tag(self, data) -> bytes:
+    def tag(self, data: Datagram) -> bytes:
         mac = self._mac.copy()
         mac.update(data)
         return mac.digest()[:TAG_SIZE]
 
-    def sign(self, data) -> bytes:
+    def sign(self, data: Datagram) -> bytes:
         return bytes(data) + self.tag(data)
 
-    def verify(self, data: bytes) -> memoryview | None:
+    def verify(self, data: Datagram) -> memoryview | None:
         """The datagram without its tag if the tag is right, else None."""
         if len(data) <= TAG_SIZE:
             return None
@@ -143,7 +147,7 @@ class Counters:
     refused: int = 0  # accepted here, refused by the node's own range checks
     sent: int = 0
     send_errors: int = 0
-    by_type: dict = field(default_factory=dict)
+    by_type: dict[str, int] = field(default_factory=dict)
 
     @property
     def dropped(self) -> int:
@@ -199,7 +203,7 @@ class SequenceTracker:
             return False
         return self._jump(sessions, header)
 
-    def _jump(self, sessions: dict, header: Header) -> bool:
+    def _jump(self, sessions: dict[int, int], header: Header) -> bool:
         """A seq far from the last: re-base if it follows on from the previous jump."""
         key = (header.type, header.session)
         previous = self._jumped.get(key)
@@ -215,8 +219,11 @@ class SequenceTracker:
 
 @dataclass
 class Packet:
+    """A datagram accepted: its header, its message, who sent it, when it arrived (ns,
+    monotonic)."""
+
     header: Header
-    message: object
+    message: Message | None  # None: a header the GUI gateway took without its payload
     source: tuple[str, int]
     t_recv_ns: int
 
@@ -230,7 +237,7 @@ class Endpoint:
         self,
         bind: tuple[str, int] = ("127.0.0.1", 0),
         rcvbuf: int | None = RCVBUF,
-        tap=None,
+        tap: Callable[[bytes, tuple[str, int], int], object] | None = None,
         key: bytes | None = None,
     ):
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -248,7 +255,7 @@ class Endpoint:
         self.session = int.from_bytes(os.urandom(4), "little") or 1
         self.counters = Counters()
         self.tracker = SequenceTracker(self.counters)
-        self.latest: dict = {}  # MsgType → newest Packet
+        self.latest: dict[MsgType, Packet] = {}  # newest per type
         self.tap = tap  # callable(bytes, source, t_recv_ns): sees every datagram received
         self._seq: dict[int, int] = {}
         self._datagrams = {t: bytearray(size) for t, size in SIZES.items()}
@@ -262,7 +269,7 @@ class Endpoint:
         by_type[SENT[mtype]] = by_type.get(SENT[mtype], 0) + 1
         return seq
 
-    def send(self, message, destinations, sim_time: float) -> None:
+    def send(self, message: Message, destinations: Destinations, sim_time: float) -> None:
         """Send ``message`` to each (host, port); its type's next seq, stamped now."""
         mtype = message.TYPE
         data = encode(message, self._next_seq(mtype), self.session, now_ns(), sim_time)
@@ -273,7 +280,7 @@ class Endpoint:
         in place (after the header, in layout order)."""
         return self._datagrams[mtype]
 
-    def send_datagram(self, mtype: MsgType, destinations, sim_time: float) -> None:
+    def send_datagram(self, mtype: MsgType, destinations: Destinations, sim_time: float) -> None:
         """As `send`, for the payload already in `datagram` (mtype): stamped and sent,
         no message object, no new bytes."""
         data = self._datagrams[mtype]
@@ -282,7 +289,7 @@ class Endpoint:
         )
         self.send_raw(data, destinations)
 
-    def send_raw(self, data: bytes, destinations) -> None:
+    def send_raw(self, data: Datagram, destinations: Destinations) -> None:
         """Send ``data`` (signed when the endpoint has a key) to each (host, port)."""
         if self.signer is not None:
             data = self.signer.sign(data)
@@ -297,7 +304,7 @@ class Endpoint:
         """Drain the socket, at most ``limit`` datagrams (the rest wait for the next poll:
         a peer sending faster than this node decodes does not stall its loop): the
         packets accepted, in arrival order; updates ``latest``."""
-        accepted = []
+        accepted: list[Packet] = []
         for _ in range(limit):
             try:
                 data, source = self.sock.recvfrom(MAX_DATAGRAM + 1)
@@ -308,13 +315,15 @@ class Endpoint:
             t = now_ns()
             if self.tap is not None:
                 self.tap(data, source, t)
+            body: Datagram = data
             if self.signer is not None:
-                data = self.signer.verify(data)
-                if data is None:
+                verified = self.signer.verify(data)
+                if verified is None:
                     self.counters.unauthenticated += 1
                     continue
+                body = verified
             try:
-                header, message = decode(data)
+                header, message = decode(body)
             except ProtocolError as exc:
                 if str(exc).startswith("version"):
                     self.counters.version += 1
@@ -336,9 +345,11 @@ class Endpoint:
         select.select([self.sock], [], [], max(timeout, 0.0))
 
     def close(self) -> None:
+        """Close the socket."""
         self.sock.close()
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, int]:
+        """Every counter, and the packets sent and received per type."""
         c = self.counters
         return {
             "sent": c.sent,

@@ -1,8 +1,8 @@
 """The protocol's messages as static, typed classes (frozen dataclasses), one per message
 type, fields in payload order; arrays are tuples of their fixed length. The byte layout,
-units and ranges of every field are in `railride.realtime.protocol` (``LAYOUTS``,
-``BOUNDS``), which checks at import that these fields match it, name for name. ``TYPE``
-is the header's message type number (`protocol.MsgType`). Defaults are zeros, or the
+units and ranges of every field are in `railride.realtime.layouts` (``LAYOUTS``,
+``BOUNDS``); `railride.realtime.protocol` checks at import that these fields match them,
+name for name. ``TYPE`` is the header's message type (`layouts.MsgType`). Defaults are zeros, or the
 value nearest zero that the ranges allow, so that a default message decodes.
 """
 
@@ -11,12 +11,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+from railride.realtime.layouts import MsgType
+
 
 @dataclass(frozen=True)
 class VehicleState:
     """Dynamics → all: where the car is and how it moves."""
 
-    TYPE: ClassVar[int] = 1  # MsgType.VEHICLE_STATE
+    TYPE: ClassVar[MsgType] = MsgType.VEHICLE_STATE
     s: float = 0.0  # m
     km: float = 0.0  # km
     speed: float = 0.0  # m/s
@@ -42,7 +44,7 @@ class VehicleState:
 class TrackPreview:
     """Dynamics → TCU, view: the track ahead of the car."""
 
-    TYPE: ClassVar[int] = 2  # MsgType.TRACK_PREVIEW
+    TYPE: ClassVar[MsgType] = MsgType.TRACK_PREVIEW
     s0: float = 0.0  # m
     ds: float = 0.01  # m: the smallest spacing the ranges allow
     curvature: tuple[float, ...] = (0.0,) * 64  # 1/m
@@ -54,7 +56,7 @@ class TrackPreview:
 class TcuSensor:
     """Dynamics → TCU: what the tilt control unit's sensors read."""
 
-    TYPE: ClassVar[int] = 3  # MsgType.TCU_SENSOR
+    TYPE: ClassVar[MsgType] = MsgType.TCU_SENSOR
     s: float = 0.0  # m
     speed: float = 0.0  # m/s
     bogie_ay: float = 0.0  # m/s²
@@ -71,7 +73,7 @@ class TcuSensor:
 class TiltCommand:
     """TCU → dynamics: bolster angle commands."""
 
-    TYPE: ClassVar[int] = 4  # MsgType.TILT_COMMAND
+    TYPE: ClassVar[MsgType] = MsgType.TILT_COMMAND
     echo_seq: int = 0
     active: int = 0
     echo_t_send_ns: int = 0  # ns
@@ -82,7 +84,7 @@ class TiltCommand:
 class MotionCommand:
     """Motion host → motion base (and view): platform pose and lengths."""
 
-    TYPE: ClassVar[int] = 5  # MsgType.MOTION_COMMAND
+    TYPE: ClassVar[MsgType] = MsgType.MOTION_COMMAND
     pose: tuple[float, ...] = (0.0,) * 6  # m, rad
     lengths: tuple[float, ...] = (0.0,) * 6  # m
     request: int = 0  # MotionState
@@ -92,7 +94,7 @@ class MotionCommand:
 class MotionStatus:
     """Motion base → all: state, envelope usage, flags."""
 
-    TYPE: ClassVar[int] = 6  # MsgType.MOTION_STATUS
+    TYPE: ClassVar[MsgType] = MsgType.MOTION_STATUS
     state: int = 0  # MotionState
     flags: int = 0
     envelope: tuple[float, ...] = (0.0,) * 6  # 1
@@ -104,7 +106,7 @@ class MotionStatus:
 class OperatorCommand:
     """GUI → dynamics, TCU: operator commands."""
 
-    TYPE: ClassVar[int] = 7  # MsgType.OPERATOR_COMMAND
+    TYPE: ClassVar[MsgType] = MsgType.OPERATOR_COMMAND
     action: int = 0  # Action
     set: int = 0
     speed_setpoint: float = 0.0  # m/s
@@ -117,7 +119,7 @@ class OperatorCommand:
 class SubsystemStatus:
     """Any subsystem → all: heartbeat, health."""
 
-    TYPE: ClassVar[int] = 8  # MsgType.SUBSYSTEM_STATUS
+    TYPE: ClassVar[MsgType] = MsgType.SUBSYSTEM_STATUS
     subsystem: int = 1  # Subsystem
     state: int = 0  # RunState
     uptime: float = 0.0  # s
@@ -129,3 +131,16 @@ class SubsystemStatus:
     received: int = 0
     dropped: int = 0
     lost: int = 0
+
+
+Message = (
+    VehicleState
+    | TrackPreview
+    | TcuSensor
+    | TiltCommand
+    | MotionCommand
+    | MotionStatus
+    | OperatorCommand
+    | SubsystemStatus
+)
+"""Any message of the protocol."""

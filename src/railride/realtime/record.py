@@ -17,7 +17,7 @@ import socket
 import struct
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from railride.errors import InputError
@@ -37,16 +37,17 @@ class Recorder:
         self.file.write(FILE_MAGIC)
         self.count = 0
 
-    def __call__(self, data: bytes, source, t_recv_ns: int) -> None:
+    def __call__(self, data: bytes, source: tuple[str, int], t_recv_ns: int) -> None:
         self.file.write(RECORD.pack(t_recv_ns, socket.inet_aton(source[0]), source[1], len(data)))
         self.file.write(data)
         self.count += 1
 
     def close(self) -> None:
+        """Close the capture file."""
         self.file.close()
 
 
-def record(path: Path, bind, duration: float | None) -> int:
+def record(path: Path, bind: tuple[str, int], duration: float | None) -> int:
     """Record what arrives at ``bind`` until SIGINT or ``duration`` (s); the count."""
     recorder = Recorder(path)
     link = Endpoint(bind, tap=recorder)
@@ -94,7 +95,7 @@ def decode_lines(path: Path) -> Iterator[str]:
             yield f"{where} invalid ({len(datagram)} bytes): {exc}"
 
 
-def replay(path: Path, destinations, speed: float = 1.0) -> int:
+def replay(path: Path, destinations: Iterable[tuple[str, int]], speed: float = 1.0) -> int:
     """Send the capture's datagrams to ``destinations``; returns how many were sent."""
     if not speed >= 0:
         raise InputError(f"must be >= 0, got {speed}", key="--pace")

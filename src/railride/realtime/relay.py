@@ -22,12 +22,14 @@ import heapq
 import random
 import select
 import socket
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from railride.realtime.clock import now_ns
 from railride.realtime.protocol import MAGIC, MAX_DATAGRAM
 
 FLOW_HEADER = 16  # bytes read for the flow key: magic, version, type, seq, session
+FlowKey = tuple[int, ...]  # (message type, session) of a protocol datagram, () for others
 
 
 @dataclass(frozen=True)
@@ -41,7 +43,7 @@ class Impairment:
     reorder: float = 0.0
     hold: float = 0.01
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("loss", "duplicate", "reorder"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name} must be in 0…1, got {getattr(self, name)}")
@@ -96,10 +98,11 @@ class RouteCounters:
     duplicated: int = 0
     cut: int = 0
     send_errors: int = 0
-    flows: dict = field(default_factory=dict)  # flow key → FlowView
-    arrivals: dict = field(default_factory=dict)  # flow key → datagrams arrived
+    flows: dict[FlowKey, FlowView] = field(default_factory=dict)
+    arrivals: dict[FlowKey, int] = field(default_factory=dict)  # datagrams arrived per flow
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, int | dict[str, int]]:
+        """The counts, and what the receivers will count over all flows."""
         views = self.flows.values()
         return {
             "received": self.received,
@@ -118,7 +121,7 @@ class RouteCounters:
         }
 
 
-def flow_key(data: bytes) -> tuple:
+def flow_key(data: bytes) -> FlowKey:
     """(type, session) of a protocol datagram, () for anything else."""
     if len(data) >= FLOW_HEADER and data[:4] == MAGIC:
         return (int.from_bytes(data[6:8], "little"), int.from_bytes(data[12:16], "little"))
@@ -129,9 +132,17 @@ class Relay:
     """Routes (listen, target) of (host, port) under one `Impairment` and seed; `step`
     moves what has arrived and what is due; ``cut`` drops all arrivals while True."""
 
-    def __init__(self, routes, impairment: Impairment, seed: int = 0):
+    def __init__(
+        self,
+        routes: Iterable[tuple[tuple[str, int], tuple[str, int]]],
+        impairment: Impairment,
+        seed: int = 0,
+    ):
         self.impairment, self.rng, self.cut = impairment, random.Random(seed), False
-        self.socks, self.addresses, self.targets, self.counters = [], [], [], []
+        self.socks: list[socket.socket] = []
+        self.addresses: list[tuple[str, int]] = []
+        self.targets: list[tuple[str, int]] = []
+        self.counters: list[RouteCounters] = []
         for listen, target in routes:
             sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
             sock.bind(listen)
@@ -140,7 +151,9 @@ class Relay:
             self.addresses.append(sock.getsockname())
             self.targets.append(target)
             self.counters.append(RouteCounters())
-        self.queue: list = []  # (due ns, order, route, flow, index, data)
+        self.queue: list[
+            tuple[int, int, int, FlowKey, int, bytes]
+        ] = []  # (due ns, order, route, flow, index, data)
         self._order = 0
 
     def _arrive(self, route: int, data: bytes, t: int) -> None:
@@ -165,7 +178,7 @@ class Relay:
             heapq.heappush(self.queue, (due, self._order, route, key, index, data))
             self._order += 1
 
-    def _send(self, route: int, key: tuple, index: int, data: bytes) -> None:
+    def _send(self, route: int, key: FlowKey, index: int, data: bytes) -> None:
         c = self.counters[route]
         try:
             self.socks[route].sendto(data, self.targets[route])
@@ -199,7 +212,8 @@ class Relay:
             _, _, route, key, index, data = heapq.heappop(self.queue)
             self._send(route, key, index, data)
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, list[dict[str, object]]]:
+        """Per route: its addresses and counts."""
         return {
             "routes": [
                 {
@@ -212,5 +226,6 @@ class Relay:
         }
 
     def close(self) -> None:
+        """Close the sockets."""
         for sock in self.socks:
             sock.close()

@@ -6,8 +6,9 @@ VEHICLE_STATE goes to the subscribers at ``state_rate``, TRACK_PREVIEW to the TC
 subscribers at ``preview_rate`` (one tick after the others, so that its sends do not pile
 onto theirs), TCU_SENSOR to the TCU at ``sensor_rate``, SUBSYSTEM_STATUS twice a second.
 With an internal TCU the same reference TCU runs in this process instead. Payloads are
-written by compiled functions straight from the car's arrays into the link's datagrams,
-allocated once (`Endpoint.datagram`), each only on the ticks it is sent.
+written by compiled functions (`railride.realtime.payloads`) straight from the car's
+arrays into the link's datagrams, allocated once (`Endpoint.datagram`), each only on the
+ticks it is sent.
 
 The run state (`railride.realtime.run_control`: READY, RUNNING, PAUSED, STOPPED,
 ARRIVED) is this server's: operator commands move it, a train standing at the end of the
@@ -29,23 +30,16 @@ allocates next to nothing, and a collection would be a pause of its own.
 from __future__ import annotations
 
 import gc
-import math
 import sys
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields
+from typing import Any
 
-import numba
 import numpy as np
 
 from railride.files import to_json
 from railride.model.assembly import GRAVITY
 from railride.realtime.car import (
-    ACCEL,
-    CANT,
-    CURVATURE,
-    GRADIENT,
-    HEADING,
-    POSITION,
-    SPEED,
     RealtimeCar,
 )
 from railride.realtime.clock import (
@@ -56,25 +50,28 @@ from railride.realtime.clock import (
     now_ns,
     realtime_scheduling,
 )
-from railride.realtime.link import Endpoint
+from railride.realtime.link import Destinations, Endpoint, Packet
+from railride.realtime.payloads import TRACK_COLS, doubles, sensor_payload, state_payload
 from railride.realtime.protocol import (
     HEADER_SIZE,
-    LAYOUTS,
     PREVIEW_POINTS,
     Action,
     MsgType,
+    OperatorCommand,
     RunState,
     Set,
     Subsystem,
     SubsystemStatus,
     TcuSensor,
+    TiltCommand,
     VehicleFlag,
 )
 from railride.realtime.run_control import Refused, arrived, transition
+from railride.realtime.tcu_node import ReferenceTcu
 
 PREVIEW_SPACING = 2.0  # m between TRACK_PREVIEW points
 STATUS_PERIOD = 0.5  # s
-TRACK_COLS = np.array([CURVATURE, CANT, GRADIENT, HEADING])  # of RealtimeCar.track_row
+SENSOR_SCALARS = [f.name for f in fields(TcuSensor)][:8]  # the fields before the bolster pairs
 
 
 @dataclass
@@ -87,8 +84,8 @@ class SimConfig:
     sensor_rate: float = 500.0
     preview_rate: float = 20.0
     timeout: float = 0.1
-    tcu: list = field(default_factory=list)
-    subscribers: list = field(default_factory=list)
+    tcu: list[tuple[str, int]] = field(default_factory=list)
+    subscribers: list[tuple[str, int]] = field(default_factory=list)
     external_tcu: bool = True
     spin: float = 0.0002
     realtime: bool = True
@@ -99,73 +96,6 @@ def _every(rate: float, dt: float) -> int:
     return max(int(round(1.0 / (rate * dt))), 1)
 
 
-def _doubles(link: Endpoint, mtype: MsgType) -> np.ndarray:
-    """The float64 fields that lead the payload of ``link``'s datagram for ``mtype``, as a
-    writable array on its bytes."""
-    n = 0
-    for code, count, *_ in LAYOUTS[mtype].values():
-        if code != "d":
-            break
-        n += count
-    return np.frombuffer(link.datagram(mtype), "<f8", n, HEADER_SIZE)
-
-
-@numba.njit(cache=True)
-def _sensor_payload(s, v, x, y, frame, servo, rows, out):
-    """TCU_SENSOR payload into ``out`` from the car at ``s`` (m), ``v`` (m/s) and its
-    arrays. ``rows``: y rows of sensor_ay, floor_ay, car_roll, the bolster torques (−1:
-    none), x rows of the front bogie's yaw and roll rates and the car body's roll rate;
-    frame columns 0, 1 are the car body's and the front bogie's."""
-    out[0], out[1], out[2] = s, v, y[rows[0]]
-    out[3] = frame[2, 1] + x[rows[5]]
-    out[4] = frame[1, 1] + x[rows[6]]
-    out[5], out[6] = y[rows[1]], y[rows[2]]
-    out[7] = frame[1, 0] + x[rows[7]]
-    for j in range(2):
-        out[8 + j] = servo[0, j] if j < servo.shape[1] else 0.0
-        out[10 + j] = y[rows[3 + j]] if rows[3 + j] >= 0 else 0.0
-
-
-@numba.njit(cache=True)
-def _state_payload(
-    state, x, y, frame, track_row, track_cols, servo, body_rows, y_rows, vertical, constants, out
-):
-    """VEHICLE_STATE float64 fields into ``out`` from the car's arrays (``state``: s, v, a
-    at `POSITION`, `SPEED`, `ACCEL`). ``track_cols``: columns of the curvature, cant,
-    gradient and heading in ``track_row``; ``body_rows``: x rows of the car body, front
-    and rear bogie (y, roll, yaw, rates); ``y_rows``: y rows of seat_ay and floor_ay;
-    ``vertical``: the vertical car's outputs (`VERTICAL_OUTPUTS`; zeros without one);
-    ``constants``: the line's start km (`Line.km`), rail spacing G (m), gravity g (m/s²)."""
-    s, v, a = state[POSITION], state[SPEED], state[ACCEL]
-    start_km, G, g = constants[0], constants[1], constants[2]
-    k, D = track_row[track_cols[0]], track_row[track_cols[1]]
-    grade, heading = track_row[track_cols[2]], track_row[track_cols[3]]
-    cant = math.asin(max(min(D / G, 1.0), -1.0))
-    out[0], out[1], out[2], out[3] = s, start_km + s / 1000.0, v, a
-    out[4], out[5], out[6] = k, cant, frame[0, 0]
-    for b in range(3):
-        for i in range(6):
-            out[7 + 6 * b + i] = x[body_rows[b, i]]
-    for j in range(2):
-        out[25 + j] = servo[0, j] if j < servo.shape[1] else 0.0
-    roll = -cant + out[8]  # absolute: the track plane rolls by −φ_t
-    lateral = -v * v * k  # cab axes, y right: centripetal acceleration
-    pitch = vertical[3]  # car body, about y left: nose down positive
-    # seat specific force, cab axes (x forward, y right, z down)
-    out[27], out[28] = a + g * (grade - pitch), -y[y_rows[0]]
-    out[29] = -(lateral * math.sin(roll) + g * math.cos(roll)) - vertical[1]
-    out[30], out[31], out[32] = (
-        frame[1, 0] + out[11],
-        -vertical[5],
-        -(frame[2, 0] + out[12]),
-    )  # p, q, r
-    out[33], out[34], out[35] = roll, math.atan(grade) - pitch, -(heading + out[9])  # attitude
-    out[36] = y[y_rows[1]]  # floor, car centre, y left
-    out[37] = vertical[0]  # floor, car centre, z up
-    for i in range(4):
-        out[38 + i] = vertical[2 + i]
-
-
 class SimNode:
     """The car, its link and its bookkeeping; `tick` is one fixed step."""
 
@@ -174,8 +104,8 @@ class SimNode:
         car: RealtimeCar,
         link: Endpoint,
         config: SimConfig,
-        internal_tcu,
-        log=lambda text: print(text, file=sys.stderr),
+        internal_tcu: ReferenceTcu | None,
+        log: Callable[[str], object] = lambda text: print(text, file=sys.stderr),
     ):
         self.car, self.link, self.config, self.log = car, link, config, log
         self.internal = internal_tcu
@@ -193,7 +123,7 @@ class SimNode:
         # the preview one tick after a sensor and state tick: fewer sends (each waking a
         # peer, tens of µs) on one tick
         self.preview_phase = 1 % self.n_preview
-        self.command = (0.0, 0.0)
+        self.command: tuple[float, ...] = (0.0, 0.0)
         self.command_time: float | None = None  # sim time of the last fresh command
         self.timed_out = True
         self.events = 0
@@ -203,10 +133,10 @@ class SimNode:
         self.start_ns = now_ns()
         self._next_status = self.start_ns
         self._sensor_seq = 0
-        self._preview_to = [*config.tcu, *config.subscribers]
+        self._preview_to: Destinations = [*config.tcu, *config.subscribers]
         # payloads written in place in the link's datagrams
-        self._sensor_out = _doubles(link, MsgType.TCU_SENSOR)
-        self._state_out = _doubles(link, MsgType.VEHICLE_STATE)
+        self._sensor_out = doubles(link, MsgType.TCU_SENSOR)
+        self._state_out = doubles(link, MsgType.VEHICLE_STATE)
         self._state_flags = np.frombuffer(
             link.datagram(MsgType.VEHICLE_STATE), "<u4", 2, HEADER_SIZE + self._state_out.nbytes
         )
@@ -235,13 +165,13 @@ class SimNode:
         self._write_sensor()  # compile or load the payload writers now, not in the loop
         self._write_state()
         self._write_preview()
-        self.scheduling: dict | None = None  # what `run` got from `realtime_scheduling`
+        self.scheduling: dict[str, Any] | None = None  # what `run` got from `realtime_scheduling`
         self.speed_max = car.speed_max  # m/s, highest speed setpoint accepted
         self.angle_max = car.spec.max_angle * (1 + 1e-9)  # rad, the servo's end stop
         self._refusal_logged = 0  # ns (monotonic) of the last refusal logged
 
     # ---- inputs --------------------------------------------------------------------
-    def _operator(self, m) -> None:
+    def _operator(self, m: OperatorCommand) -> None:
         self._run_action(Action(m.action))
         if m.set & Set.SPEED and m.speed_setpoint >= 0.0:
             self.follow_line, self.car.target = False, m.speed_setpoint
@@ -285,23 +215,23 @@ class SimNode:
     def _receive(self) -> None:
         for packet in self.link.poll():
             refusal = self._refusal(packet)
+            m = packet.message
             if refusal:
                 self._refuse(refusal)
-            elif packet.header.type is MsgType.OPERATOR_COMMAND:
-                self._operator(packet.message)
-            elif packet.header.type is MsgType.TILT_COMMAND and self.external:
-                m = packet.message
+            elif isinstance(m, OperatorCommand):
+                self._operator(m)
+            elif isinstance(m, TiltCommand) and self.external:
                 self.latency.add(packet.t_recv_ns - m.echo_t_send_ns)
                 self.command = m.angle if m.active else (0.0, 0.0)
                 self.command_time = self.car.t
 
-    def _refusal(self, packet) -> str:
+    def _refusal(self, packet: Packet) -> str:
         """Why a decoded packet is outside this server's own limits ("" if it is not): a
         speed setpoint above the line's highest speed, a bolster command beyond the
         servo's end stop."""
         m = packet.message
         if (
-            packet.header.type is MsgType.OPERATOR_COMMAND
+            isinstance(m, OperatorCommand)
             and m.set & Set.SPEED
             and m.speed_setpoint > self.speed_max + 1e-9
         ):  # m/s: km/h rounding
@@ -309,7 +239,7 @@ class SimNode:
                 f"speed setpoint {m.speed_setpoint:.6g} m/s above the line's "
                 f"{self.speed_max:.6g} m/s"
             )
-        if packet.header.type is MsgType.TILT_COMMAND and max(map(abs, m.angle)) > self.angle_max:
+        if isinstance(m, TiltCommand) and max(map(abs, m.angle)) > self.angle_max:
             return (
                 f"bolster command {max(map(abs, m.angle)):.6g} rad beyond the servo's "
                 f"{self.angle_max:.6g} rad"
@@ -326,7 +256,7 @@ class SimNode:
                 f"sim: t={self.car.t:.3f} s refused ({self.link.counters.refused} so far): {reason}"
             )
 
-    def _tilt(self) -> tuple:
+    def _tilt(self) -> tuple[float, ...]:
         """The bolster commands to apply now; handles the timeout."""
         t = self.car.t
         fresh = self.command_time is not None and t - self.command_time <= self.config.timeout
@@ -376,7 +306,7 @@ class SimNode:
     def _write_sensor(self) -> None:
         """The TCU_SENSOR payload, written into the link's datagram."""
         car = self.car
-        _sensor_payload(
+        sensor_payload(
             car.s, car.v, car.x, car.y, car.frame, car.servo, self._sensor_rows, self._sensor_out
         )
 
@@ -387,7 +317,11 @@ class SimNode:
             self.link.send_datagram(MsgType.TCU_SENSOR, self.config.tcu, car.t)
         elif self.internal is not None:
             values = out.tolist()
-            sensor = TcuSensor(*values[:8], tuple(values[8:10]), tuple(values[10:]))
+            sensor = TcuSensor(
+                **dict(zip(SENSOR_SCALARS, values[:8], strict=True)),
+                bolster_angle=tuple(values[8:10]),
+                bolster_torque=tuple(values[10:]),
+            )
             m = self.internal.command(sensor, self._sensor_seq, now_ns())
             self._sensor_seq += 1
             self.command = m.angle if m.active else (0.0, 0.0)
@@ -396,7 +330,7 @@ class SimNode:
     def _write_state(self) -> None:
         """The VEHICLE_STATE payload, written into the link's datagram."""
         car = self.car
-        _state_payload(
+        state_payload(
             car.state,
             car.x,
             car.y,
@@ -428,6 +362,7 @@ class SimNode:
         self.car.ahead(s0, PREVIEW_SPACING, self._preview_out)
 
     def status(self) -> None:
+        """Send SUBSYSTEM_STATUS when it is due (every `STATUS_PERIOD`)."""
         t = now_ns()
         if t < self._next_status:
             return
@@ -453,7 +388,7 @@ class SimNode:
         )
 
     # ---- the loop ------------------------------------------------------------------
-    def run(self, duration: float | None) -> dict:
+    def run(self, duration: float | None) -> dict[str, Any]:
         """Paced loop until SIGINT or ``duration`` (s of wall time); returns the summary."""
         self.scheduling = realtime_scheduling(self.config.realtime)
         self.log(f"sim: scheduling {describe_scheduling(self.scheduling)}")
@@ -480,7 +415,9 @@ class SimNode:
             self.link.close()
         return self.summary(pacer)
 
-    def summary(self, pacer: Pacer) -> dict:
+    def summary(self, pacer: Pacer) -> dict[str, Any]:
+        """What the run did (positions, times, timeouts, pacing, latencies, link counts), printed
+        as one JSON line and returned."""
         wall = (now_ns() - self.start_ns) / 1e9
         link = self.link.summary()
         rates = {k[5:]: v / wall for k, v in link.items() if k.startswith("sent_") and wall > 0}

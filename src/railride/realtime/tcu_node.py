@@ -17,10 +17,13 @@ import dataclasses
 import gc
 import math
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
-from railride.control.tilt import TiltController, TiltSettings
+from railride.control.tilt import Gains, TiltController, TiltSettings
+from railride.errors import InputError
 from railride.files import to_json
 from railride.model.assembly import assemble
 from railride.realtime.clock import (
@@ -30,7 +33,7 @@ from railride.realtime.clock import (
     now_ns,
     realtime_scheduling,
 )
-from railride.realtime.link import Endpoint
+from railride.realtime.link import Destinations, Endpoint, Packet
 from railride.realtime.protocol import (
     Action,
     MsgType,
@@ -43,10 +46,11 @@ from railride.realtime.protocol import (
     TiltCommand,
     TrackPreview,
 )
+from railride.scenario.curving import CurvingScenario, outputs_for
 from railride.scenario.curving import gains as vehicle_gains
-from railride.scenario.curving import outputs_for
 from railride.track.quasistatic import plane_acceleration
 from railride.vehicles import load
+from railride.vehicles.tilting import TiltingVehicle
 
 STATUS_PERIOD = 0.5  # s between SUBSYSTEM_STATUS heartbeats
 TCU_PRIORITY = RT_PRIORITY - 10  # SCHED_FIFO: below the dynamics server, above the rest
@@ -59,7 +63,7 @@ class ReferenceTcu:
     def __init__(
         self,
         settings: TiltSettings,
-        gains,
+        gains: Gains,
         dt: float,
         preview_s: float,
         max_angle: float = math.inf,
@@ -72,6 +76,7 @@ class ReferenceTcu:
         self.controller.reset()
 
     def operator(self, command: OperatorCommand) -> None:
+        """Obey an operator command: reset, tilt on or off, a new compensation ratio."""
         if command.action == Action.RESET:
             self.controller.reset()
         if command.set & Set.TILT:
@@ -92,6 +97,7 @@ class ReferenceTcu:
         return float(plane_acceleration(v, k, phi))
 
     def measurements(self, m: TcuSensor) -> np.ndarray:
+        """The controller's measurements from a sensor message, in its order (SI)."""
         values = {
             "floor_ay": m.body_ay,
             "car_roll": m.body_roll,
@@ -106,6 +112,7 @@ class ReferenceTcu:
         )
 
     def command(self, sensor: TcuSensor, seq: int, t_send_ns: int) -> TiltCommand:
+        """Step the controller on ``sensor`` and answer it (echoing ``seq``, ``t_send_ns``)."""
         angle = float(self.controller.step(self.measurements(sensor), self.dt)[0])
         angle = min(max(angle, -self.max_angle), self.max_angle) if self.enabled else 0.0
         return TiltCommand(
@@ -113,19 +120,25 @@ class ReferenceTcu:
         )
 
 
-def serve(tcu: ReferenceTcu, link: Endpoint, to, log=lambda text: None):
+def serve(
+    tcu: ReferenceTcu,
+    link: Endpoint,
+    to: Destinations,
+    log: Callable[[str], object] = lambda text: None,
+) -> Packet | None:
     """Take what ``link`` holds: previews and operator commands in arrival order, then the
     newest sensor packet only (a late TCU answers the latest data), answered to each of
     ``to``. The sensor packet answered, or None."""
     for packet in link.poll():
-        if packet.header.type is MsgType.TRACK_PREVIEW:
-            tcu.preview = packet.message
-        elif packet.header.type is MsgType.OPERATOR_COMMAND:
-            tcu.operator(packet.message)
-            if packet.message.action == Action.STOP:
+        m = packet.message
+        if isinstance(m, TrackPreview):
+            tcu.preview = m
+        elif isinstance(m, OperatorCommand):
+            tcu.operator(m)
+            if m.action == Action.STOP:
                 log("tcu: operator stop")
     sensor = link.latest.pop(MsgType.TCU_SENSOR, None)
-    if sensor is not None:
+    if sensor is not None and isinstance(sensor.message, TcuSensor):
         command = tcu.command(sensor.message, sensor.header.seq, sensor.header.t_send_ns)
         link.send(command, to, sensor.header.sim_time)
     return sensor
@@ -133,14 +146,14 @@ def serve(tcu: ReferenceTcu, link: Endpoint, to, log=lambda text: None):
 
 def run_tcu(
     tcu: ReferenceTcu,
-    bind,
-    sim,
-    monitors,
+    bind: tuple[str, int],
+    sim: tuple[str, int],
+    monitors: list[tuple[str, int]],
     duration: float | None,
-    log=lambda text: print(text, file=sys.stderr),
+    log: Callable[[str], object] = lambda text: print(text, file=sys.stderr),
     realtime: bool = True,
     key: bytes | None = None,
-) -> dict:
+) -> dict[str, object]:
     """Serve until SIGINT or ``duration`` (s); returns the summary it prints.
     ``realtime``: ask for real-time scheduling (`realtime_scheduling`); ``key``: the
     shared key (`railride.realtime.link.read_key`) or None."""
@@ -192,20 +205,26 @@ def run_tcu(
     return summary
 
 
-def build_tcu(scenario, base, dt: float, gains=None) -> ReferenceTcu:
+def build_tcu(
+    scenario: CurvingScenario, base: Path | None, dt: float, gains: Gains | None = None
+) -> ReferenceTcu:
     """The reference TCU for a curving scenario's tilt section, stepping at ``dt`` (s).
 
-    Precedence distance: the car's own front bogie (the simulator runs the leading car)."""
+    Precedence distance: the car's own front bogie (the simulator runs the leading car).
+    Raises `InputError` for a vehicle that does not tilt (not of layout 'tilting-lateral')."""
     vehicle = load(scenario.vehicle, base)
+    params = vehicle.parameters
+    if not isinstance(params, TiltingVehicle):
+        raise InputError(
+            "the tilt control unit needs a vehicle of layout 'tilting-lateral'",
+            source=vehicle.path,
+            key="vehicle",
+        )
     if gains is None:
         model = assemble(vehicle.description)
         gains = vehicle_gains(model, outputs_for(model))
-    t, tp = scenario.tilt, vehicle.parameters.tilt
-    d = (
-        t.precedence_m
-        if t.precedence_m is not None
-        else vehicle.parameters.geometry.bogie_half_spacing
-    )
+    t, tp = scenario.tilt, params.tilt
+    d = t.precedence_m if t.precedence_m is not None else params.geometry.bogie_half_spacing
     settings = TiltSettings(
         t.strategy, t.compensation, t.filter_hz, t.loop_rate, d, math.radians(t.deadband_deg)
     )

@@ -23,23 +23,55 @@ D_eq = G·v²κ/g (11.8·V²/R mm with V in km/h, R in m) and I = D_eq − D.
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from railride.constants import G as G_ACC
 from railride.track.geometry import RAIL_SPACING
 
 
-def plane_acceleration(speed, curvature, angle):
-    """Lateral acceleration (m/s², y left) in a plane rolled by ``angle`` (rad, cant angle
-    plus any tilt, positive raising the right rail): v²κ·cos φ − g·sin φ. The one place
-    this formula is written; the curving scenario and the TCU's preview use it."""
+def plane_acceleration(
+    speed: npt.ArrayLike, curvature: npt.ArrayLike, angle: npt.ArrayLike
+) -> np.ndarray:
+    """Lateral acceleration in a plane rolled by ``angle``: v²κ·cos φ − g·sin φ. The one
+    place this formula is written; the curving scenario and the TCU's preview use it.
+
+    Parameters
+    ----------
+    speed : array_like
+        v (m/s).
+    curvature : array_like
+        κ (1/m), > 0 to the left.
+    angle : array_like
+        φ (rad): cant angle plus any tilt, positive raising the right rail.
+
+    Returns
+    -------
+    ndarray
+        a (m/s², y left), broadcast over the inputs.
+
+    Examples
+    --------
+    On a level plane it is v²κ; rolled by φ = atan(v²κ/g) it is zero:
+
+    >>> float(plane_acceleration(20.0, 1 / 400, 0.0))
+    1.0
+    >>> abs(float(plane_acceleration(20.0, 1 / 400, np.arctan(1.0 / G_ACC)))) < 1e-15
+    True
+    """
     phi = np.asarray(angle, dtype=float)
     v = np.asarray(speed, dtype=float)
     return v * v * np.asarray(curvature, dtype=float) * np.cos(phi) - G_ACC * np.sin(phi)
 
 
 def lateral_acceleration(
-    speed, curvature, cant, rail_spacing=RAIL_SPACING, *, tilt=0.0, form="linear"
-):
+    speed: npt.ArrayLike,
+    curvature: npt.ArrayLike,
+    cant: npt.ArrayLike,
+    rail_spacing: float = RAIL_SPACING,
+    *,
+    tilt: npt.ArrayLike = 0.0,
+    form: str = "linear",
+) -> np.ndarray:
     """Track-plane (or, with ``tilt``, carbody-plane) lateral acceleration.
 
     Parameters
@@ -78,11 +110,13 @@ def lateral_acceleration(
     if form == "linear":
         return v * v * k - G_ACC * (d / rail_spacing + np.asarray(tilt, dtype=float))
     if form == "exact":
-        return plane_acceleration(v, k, np.arcsin(d / rail_spacing) + tilt)
+        return plane_acceleration(v, k, np.arcsin(d / rail_spacing) + np.asarray(tilt, dtype=float))
     raise ValueError(f"form must be 'linear' or 'exact', got {form!r}")
 
 
-def equilibrium_cant(speed, curvature, rail_spacing=RAIL_SPACING):
+def equilibrium_cant(
+    speed: npt.ArrayLike, curvature: npt.ArrayLike, rail_spacing: float = RAIL_SPACING
+) -> np.ndarray:
     """Cant that balances the curve at a speed: G·v²κ/g.
 
     Parameters
@@ -110,12 +144,43 @@ def equilibrium_cant(speed, curvature, rail_spacing=RAIL_SPACING):
     return rail_spacing * v * v * np.asarray(curvature, dtype=float) / G_ACC
 
 
-def cant_deficiency(speed, curvature, cant, rail_spacing=RAIL_SPACING):
-    """Cant deficiency I = D_eq − D (m); negative is cant excess."""
+def cant_deficiency(
+    speed: npt.ArrayLike,
+    curvature: npt.ArrayLike,
+    cant: npt.ArrayLike,
+    rail_spacing: float = RAIL_SPACING,
+) -> np.ndarray:
+    """Cant deficiency I = D_eq − D; negative is cant excess.
+
+    Parameters
+    ----------
+    speed : array_like
+        v (m/s).
+    curvature : array_like
+        κ (1/m).
+    cant : array_like
+        D (m).
+    rail_spacing : float, default 1.5
+        G (m).
+
+    Returns
+    -------
+    ndarray
+        I (m).
+
+    Examples
+    --------
+    At the equilibrium speed it is zero:
+
+    >>> abs(float(cant_deficiency(equilibrium_speed(1 / 400, 0.09), 1 / 400, 0.09))) < 1e-15
+    True
+    """
     return equilibrium_cant(speed, curvature, rail_spacing) - np.asarray(cant, dtype=float)
 
 
-def equilibrium_speed(curvature, cant, rail_spacing=RAIL_SPACING):
+def equilibrium_speed(
+    curvature: npt.ArrayLike, cant: npt.ArrayLike, rail_spacing: float = RAIL_SPACING
+) -> np.ndarray:
     """Speed at which a cant balances the curve: √(g·D/(G·κ)).
 
     Parameters
@@ -143,9 +208,39 @@ def equilibrium_speed(curvature, cant, rail_spacing=RAIL_SPACING):
         return np.sqrt(G_ACC * d / (rail_spacing * k))
 
 
-def max_speed(curvature, cant, deficiency_limit, rail_spacing=RAIL_SPACING):
-    """Highest speed (m/s) with cant deficiency ≤ ``deficiency_limit`` (m, unsigned):
-    √(g·(|D| + I_lim)/(G·|κ|)) with D counted positive when it leans into the curve."""
+def max_speed(
+    curvature: npt.ArrayLike,
+    cant: npt.ArrayLike,
+    deficiency_limit: float,
+    rail_spacing: float = RAIL_SPACING,
+) -> np.ndarray:
+    """Highest speed with cant deficiency ≤ ``deficiency_limit``:
+    √(g·(|D| + I_lim)/(G·|κ|)) with D counted positive when it leans into the curve.
+
+    Parameters
+    ----------
+    curvature : array_like
+        κ (1/m).
+    cant : array_like
+        D (m).
+    deficiency_limit : float
+        I_lim (m, unsigned).
+    rail_spacing : float, default 1.5
+        G (m).
+
+    Returns
+    -------
+    ndarray
+        v_max (m/s): inf on straight track, 0 where the cant leans away from the curve by
+        more than the limit.
+
+    Examples
+    --------
+    With no deficiency allowed it is the equilibrium speed:
+
+    >>> bool(np.isclose(max_speed(1 / 400, 0.09, 0.0), equilibrium_speed(1 / 400, 0.09)))
+    True
+    """
     k, d = np.asarray(curvature, dtype=float), np.asarray(cant, dtype=float)
     leaning = np.where(np.sign(d) == np.sign(k), np.abs(d), -np.abs(d))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -154,11 +249,43 @@ def max_speed(curvature, cant, deficiency_limit, rail_spacing=RAIL_SPACING):
         )
 
 
-def kmh(v):
-    """m/s → km/h."""
+def kmh(v: npt.ArrayLike) -> np.ndarray:
+    """m/s → km/h.
+
+    Parameters
+    ----------
+    v : array_like
+        Speed (m/s).
+
+    Returns
+    -------
+    ndarray
+        The same speed (km/h).
+
+    Examples
+    --------
+    >>> float(kmh(10.0))
+    36.0
+    """
     return np.asarray(v, dtype=float) * 3.6
 
 
-def ms(v_kmh):
-    """km/h → m/s."""
+def ms(v_kmh: npt.ArrayLike) -> np.ndarray:
+    """km/h → m/s.
+
+    Parameters
+    ----------
+    v_kmh : array_like
+        Speed (km/h).
+
+    Returns
+    -------
+    ndarray
+        The same speed (m/s).
+
+    Examples
+    --------
+    >>> float(ms(36.0))
+    10.0
+    """
     return np.asarray(v_kmh, dtype=float) / 3.6

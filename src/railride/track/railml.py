@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
 from railride.errors import InputError
@@ -47,11 +48,13 @@ def _local(tag: str) -> str:
     return tag.rsplit("}", 1)[-1]
 
 
-def _find_all(root, name):
+def _find_all(root: ET.Element, name: str) -> list[ET.Element]:
     return [e for e in root.iter() if _local(e.tag) == name]
 
 
-def _attr(source, el, key, where, default=None):
+def _attr(source: str, el: ET.Element, key: str, where: str, default: float | None = None) -> float:
+    """Attribute ``key`` of ``el`` as a finite number (a radius: 0 or a railway curve's);
+    ``default`` when it is absent, or an `InputError` naming ``where`` without a default."""
     raw = el.get(key)
     if raw is None:
         if default is None:
@@ -88,8 +91,26 @@ def _signed(cant: float, k: float, k_other: float) -> float:
     return math.copysign(cant, k or k_other or 1.0)
 
 
-def read_railml(path) -> Line:
-    """Read a railML 2.x or 3.x file into a :class:`Line`."""
+def read_railml(path: str | Path) -> Line:
+    """Read a railML 2.x or 3.x file into a :class:`Line`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The railML file: version 2 radiusChanges (with superelevation and gradientChanges)
+        or version 3 horizontalCurves (with gradientCurves).
+
+    Returns
+    -------
+    Line
+        Its alignment: curvature (1/m, > 0 left), cant (m), gradients (m/m).
+
+    Raises
+    ------
+    InputError
+        The file cannot be read or parsed, an attribute is missing or not a number, a
+        radius is no railway curve, positions are out of order, or the line is too long.
+    """
     path = Path(path)
     source = str(path)
     try:
@@ -110,7 +131,7 @@ def read_railml(path) -> Line:
     return line
 
 
-def _read2(track, source) -> Line:
+def _read2(track: ET.Element, source: str) -> Line:
     begin = next(iter(_find_all(track, "trackBegin")), None)
     end = next(iter(_find_all(track, "trackEnd")), None)
     start_km = _attr(source, begin, "absPos", "trackBegin", 0.0) / 1e3 if begin is not None else 0.0
@@ -166,7 +187,19 @@ def _read2(track, source) -> Line:
     )
 
 
-def _read3(root, source) -> Line:
+@dataclass
+class _Spec:
+    """A railML 3 horizontal curve as read: a transition's curvatures (None) come from its
+    neighbours."""
+
+    kind: str
+    length: float
+    k0: float | None
+    k1: float | None
+    where: str
+
+
+def _read3(root: ET.Element, source: str) -> Line:
     specs = []
     for n, hc in enumerate(_find_all(root, "horizontalCurve"), start=1):
         where = f"horizontalCurve {hc.get('id') or n}"
@@ -182,9 +215,9 @@ def _read3(root, source) -> Line:
                 raise InputError(
                     "an arc needs a radius other than 0", source=source, key=f"{where}.radius"
                 )
-            specs.append(["arc" if k else "straight", length, k, k, where])
+            specs.append(_Spec("arc" if k else "straight", length, k, k, where))
         elif ctype in _TRANSITION_NAMES:
-            specs.append([_TRANSITION_NAMES[ctype], length, None, None, where])
+            specs.append(_Spec(_TRANSITION_NAMES[ctype], length, None, None, where))
         else:
             raise InputError(
                 f"unsupported curveType {hc.get('curveType')!r}; expected arc, straight, clothoide "
@@ -192,11 +225,13 @@ def _read3(root, source) -> Line:
                 source=source,
                 key=f"{where}.curveType",
             )
-    for i, spec in enumerate(specs):
-        if spec[2] is None:
-            spec[2] = specs[i - 1][3] if i > 0 else 0.0
-            spec[3] = specs[i + 1][2] if i + 1 < len(specs) and specs[i + 1][2] is not None else 0.0
-    elements = [Element(kind, length, k0, k1, name=where) for kind, length, k0, k1, where in specs]
+    elements: list[Element] = []
+    k1 = 0.0
+    for i, spec in enumerate(specs):  # a transition runs from the curvature before to the next
+        k0 = spec.k0 if spec.k0 is not None else k1
+        following = specs[i + 1].k0 if i + 1 < len(specs) else None
+        k1 = spec.k1 if spec.k1 is not None else (following if following is not None else 0.0)
+        elements.append(Element(spec.kind, spec.length, k0, k1, name=spec.where))
     gradients, s = [], 0.0
     for n, gc in enumerate(_find_all(root, "gradientCurve"), start=1):
         where = f"gradientCurve {gc.get('id') or n}"
@@ -209,16 +244,27 @@ def _radius(k: float) -> float:
     return 0.0 if k == 0 else -1.0 / k
 
 
-def _write(root, path):
+def _write(root: ET.Element, path: str | Path) -> None:
     ET.indent(root)
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
 
 
-def write_railml2(line: Line, path) -> None:
+def write_railml2(line: Line, path: str | Path) -> None:
     """Write the line as one railML 2.3 track: radiusChanges at every element start (and the
-    end), superelevation unsigned in mm, gradientChanges."""
+    end), superelevation unsigned in mm, gradientChanges.
+
+    Parameters
+    ----------
+    line : Line
+        The alignment to write.
+    path : str or Path
+        The file written (UTF-8, with an XML declaration).
+    """
     ET.register_namespace("", NS2)
-    q = lambda name: f"{{{NS2}}}{name}"
+
+    def q(name: str) -> str:
+        return f"{{{NS2}}}{name}"
+
     root = ET.Element(q("railml"), version="2.3")
     tracks = ET.SubElement(ET.SubElement(root, q("infrastructure")), q("tracks"))
     track = ET.SubElement(tracks, q("track"), id="tr1", name=line.name)
@@ -253,10 +299,22 @@ def write_railml2(line: Line, path) -> None:
     _write(root, path)
 
 
-def write_railml3(line: Line, path) -> None:
-    """Write the line's horizontal curves and gradient curves as railML 3.2 (no cant)."""
+def write_railml3(line: Line, path: str | Path) -> None:
+    """Write the line's horizontal curves and gradient curves as railML 3.2 (no cant).
+
+    Parameters
+    ----------
+    line : Line
+        The alignment to write; a transition is written with the larger of its end
+        curvatures as its radius.
+    path : str or Path
+        The file written (UTF-8, with an XML declaration).
+    """
     ET.register_namespace("", NS3)
-    q = lambda name: f"{{{NS3}}}{name}"
+
+    def q(name: str) -> str:
+        return f"{{{NS3}}}{name}"
+
     root = ET.Element(q("railML"), version="3.2")
     geometry = ET.SubElement(ET.SubElement(root, q("infrastructure")), q("geometry"))
     hcs = ET.SubElement(geometry, q("horizontalCurves"))

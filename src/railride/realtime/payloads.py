@@ -1,0 +1,104 @@
+"""The dynamics server's payload writers: compiled functions (numba, cached) that write the
+TCU_SENSOR and VEHICLE_STATE payloads straight from the car's arrays into the link's
+datagrams (`Endpoint.datagram`), allocated once; the views of those datagrams they
+write into (`doubles`)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from railride.realtime.car import ACCEL, CANT, CURVATURE, GRADIENT, HEADING, POSITION, SPEED
+from railride.realtime.kernels import compiled
+from railride.realtime.link import Endpoint
+from railride.realtime.protocol import HEADER_SIZE, LAYOUTS, MsgType
+
+TRACK_COLS = np.array([CURVATURE, CANT, GRADIENT, HEADING])  # of RealtimeCar.track_row
+
+
+def doubles(link: Endpoint, mtype: MsgType) -> np.ndarray:
+    """The float64 fields that lead the payload of ``link``'s datagram for ``mtype``, as a
+    writable array on its bytes."""
+    n = 0
+    for code, count, *_ in LAYOUTS[mtype].values():
+        if code != "d":
+            break
+        n += count
+    return np.frombuffer(link.datagram(mtype), "<f8", n, HEADER_SIZE)
+
+
+@compiled
+def sensor_payload(
+    s: float,
+    v: float,
+    x: np.ndarray,
+    y: np.ndarray,
+    frame: np.ndarray,
+    servo: np.ndarray,
+    rows: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """TCU_SENSOR payload into ``out`` from the car at ``s`` (m), ``v`` (m/s) and its
+    arrays. ``rows``: y rows of sensor_ay, floor_ay, car_roll, the bolster torques (−1:
+    none), x rows of the front bogie's yaw and roll rates and the car body's roll rate;
+    frame columns 0, 1 are the car body's and the front bogie's."""
+    out[0], out[1], out[2] = s, v, y[rows[0]]
+    out[3] = frame[2, 1] + x[rows[5]]
+    out[4] = frame[1, 1] + x[rows[6]]
+    out[5], out[6] = y[rows[1]], y[rows[2]]
+    out[7] = frame[1, 0] + x[rows[7]]
+    for j in range(2):
+        out[8 + j] = servo[0, j] if j < servo.shape[1] else 0.0
+        out[10 + j] = y[rows[3 + j]] if rows[3 + j] >= 0 else 0.0
+
+
+@compiled
+def state_payload(
+    state: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    frame: np.ndarray,
+    track_row: np.ndarray,
+    track_cols: np.ndarray,
+    servo: np.ndarray,
+    body_rows: np.ndarray,
+    y_rows: np.ndarray,
+    vertical: np.ndarray,
+    constants: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """VEHICLE_STATE float64 fields into ``out`` from the car's arrays (``state``: s, v, a
+    at `POSITION`, `SPEED`, `ACCEL`). ``track_cols``: columns of the curvature, cant,
+    gradient and heading in ``track_row``; ``body_rows``: x rows of the car body, front
+    and rear bogie (y, roll, yaw, rates); ``y_rows``: y rows of seat_ay and floor_ay;
+    ``vertical``: the vertical car's outputs (`VERTICAL_OUTPUTS`; zeros without one);
+    ``constants``: the line's start km (`Line.km`), rail spacing G (m), gravity g (m/s²)."""
+    s, v, a = state[POSITION], state[SPEED], state[ACCEL]
+    start_km, G, g = constants[0], constants[1], constants[2]
+    k, D = track_row[track_cols[0]], track_row[track_cols[1]]
+    grade, heading = track_row[track_cols[2]], track_row[track_cols[3]]
+    cant = math.asin(max(min(D / G, 1.0), -1.0))
+    out[0], out[1], out[2], out[3] = s, start_km + s / 1000.0, v, a
+    out[4], out[5], out[6] = k, cant, frame[0, 0]
+    for b in range(3):
+        for i in range(6):
+            out[7 + 6 * b + i] = x[body_rows[b, i]]
+    for j in range(2):
+        out[25 + j] = servo[0, j] if j < servo.shape[1] else 0.0
+    roll = -cant + out[8]  # absolute: the track plane rolls by −φ_t
+    lateral = -v * v * k  # cab axes, y right: centripetal acceleration
+    pitch = vertical[3]  # car body, about y left: nose down positive
+    # seat specific force, cab axes (x forward, y right, z down)
+    out[27], out[28] = a + g * (grade - pitch), -y[y_rows[0]]
+    out[29] = -(lateral * math.sin(roll) + g * math.cos(roll)) - vertical[1]
+    out[30], out[31], out[32] = (
+        frame[1, 0] + out[11],
+        -vertical[5],
+        -(frame[2, 0] + out[12]),
+    )  # p, q, r
+    out[33], out[34], out[35] = roll, math.atan(grade) - pitch, -(heading + out[9])  # attitude
+    out[36] = y[y_rows[1]]  # floor, car centre, y left
+    out[37] = vertical[0]  # floor, car centre, z up
+    for i in range(4):
+        out[38 + i] = vertical[2 + i]

@@ -1,0 +1,77 @@
+"""The car's vertical motion in the real-time simulator: a 17-DOF two-bogie-vertical car on
+the rail heights of the tilting car's irregularities, stepped at the same s and v."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railride.engine import discretize, state_space
+from railride.model.assembly import assemble
+from railride.model.checks import check
+from railride.model.outputs import Output
+from railride.realtime.kernels import POSITION, _rail_inputs, _vertical_step
+from railride.vehicles import Vehicle
+
+VERTICAL_OUTPUTS = ("floor_az", "seat_az", "body_z", "body_pitch", "body_z_rate", "body_pitch_rate")
+
+
+class VerticalCar:
+    """The car's vertical motion: a two-bogie-vertical vehicle (17 DOF; the tilting car's
+    ``vertical`` file) on the rail heights of the same irregularities, stepped at the same
+    s and v by `RealtimeCar.step`. ``rails``: the tilting car's rail table (its columns
+    2–5: vertical profile z_v, its slope, cross level c, its slope; z_left = z_v − c/2,
+    z_right = z_v + c/2). After a step ``y`` holds `VERTICAL_OUTPUTS` of the instant just
+    left: the car body floor's vertical acceleration (m/s², z up, g not included) at the
+    car centre and under the driver's seat (``seat_x``, m ahead of the centre), the car
+    body's bounce (m) and pitch (rad, about y left: nose down positive) relative to the
+    track, and their rates."""
+
+    def __init__(self, vehicle: Vehicle, seat_x: float, dt: float, rails: np.ndarray):
+        model = assemble(vehicle.description)
+        check(model)
+        z = next(b.cg[2] for b in model.description.bodies if b.name == "car_body")
+        outputs = [
+            Output("floor_az", "acceleration", "car_body", (0.0, 0.0, z), "z"),
+            Output("seat_az", "acceleration", "car_body", (seat_x, 0.0, z), "z"),
+            Output("body_z", "displacement", "car_body", (0.0, 0.0, z), "z"),
+            Output("body_pitch", "rotation", "car_body", direction="y"),
+            Output("body_z_rate", "velocity", "car_body", (0.0, 0.0, z), "z"),
+            Output("body_pitch_rate", "angular_velocity", "car_body", direction="y"),
+        ]
+        system = state_space(model, outputs, forces=False)
+        self.vehicle, self.plant = vehicle, discretize(system, dt)
+        d = self.plant
+        inputs = list(system.inputs)
+        coef, xs, cols = [], [], []
+        for channel in model.inputs:
+            half = -0.5 if channel.rail == "left" else 0.5  # of the cross level
+            cv, cs = np.zeros(7), np.zeros(7)
+            cv[2], cv[4], cs[3], cs[5] = 1.0, half, 1.0, half
+            coef.append((cv, cs))
+            xs.append(channel.x)
+            cols.append((inputs.index(f"w:{channel.name}"), inputs.index(f"wdot:{channel.name}")))
+        self.u, self.y = np.zeros(len(inputs)), np.zeros(len(outputs))
+        self.xi = np.zeros(d.n_states)
+        self._args = (
+            rails,
+            np.array(xs),
+            np.array(coef),
+            np.array(cols, dtype=np.intp),
+            np.zeros(7),
+            self.u,
+            np.block([[d.Phi, d.Gamma], [d.C, d.D]]),
+            self.xi,
+            np.zeros(d.n_states),
+            self.y,
+        )
+
+    def reset(self, state: np.ndarray) -> None:
+        """At rest on the rails at the car's position (``state`` of `RealtimeCar`)."""
+        rails, rail_x, rail_coef, rail_cols, row, u = self._args[:6]
+        _rail_inputs(rails, state[POSITION], 0.0, rail_x, rail_coef, rail_cols, row, u)
+        self.xi[:] = self.plant.shifted(self.plant.equilibrium(u), u)
+        self.y[:] = 0.0
+
+    def step(self, state: np.ndarray) -> None:
+        """One step at the car's s and v (``state`` of `RealtimeCar`): outputs, then advance."""
+        _vertical_step(state, *self._args)
