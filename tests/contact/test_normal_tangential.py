@@ -25,6 +25,19 @@ def test_hertz_circle_closed_form():
     assert E_STAR == pytest.approx(G / (1 - NU))
 
 
+def test_combined_modulus_of_two_materials_each_defaulting_on_its_own():
+    """1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2 written out: steel (210 GPa, 0.3) on aluminium
+    (70 GPa); a second modulus without its ratio takes the first's (it raised a TypeError)."""
+    steel, alu = (1 - 0.3**2) / 210e9, (1 - 0.33**2) / 70e9
+    assert combined_modulus(210e9, 0.3, 70e9, 0.33) == pytest.approx(1 / (steel + alu), rel=1e-12)
+    assert combined_modulus(210e9, 0.3, 70e9) == pytest.approx(
+        1 / (steel + (1 - 0.3**2) / 70e9), rel=1e-12
+    )
+    assert combined_modulus(210e9, 0.3, nu2=0.33) == pytest.approx(
+        1 / (steel + (1 - 0.33**2) / 210e9), rel=1e-12
+    )
+
+
 def test_hertz_ellipse_satisfies_its_defining_relations():
     A, B, N = 1 / (2 * 0.46), 1 / (2 * 0.08), 1e4  # wheel rolling radius, rail crown
     e = ellipse(A, B, N, E_STAR)

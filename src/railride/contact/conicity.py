@@ -14,13 +14,14 @@ asymmetric Δr). The product e0·r0 cancels: γe depends on Δr(y) alone. For a 
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import brentq
 
 _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(400)
 _THETA = 0.5 * np.pi * _NODES  # y = m + ŷ sin θ, θ in (−π/2, π/2)
 
 
-def klingel_wavelength(conicity, r0: float, e0: float):
+def klingel_wavelength(conicity: npt.ArrayLike, r0: float, e0: float) -> np.ndarray:
     """Klingel wavelength of a free conical wheelset, 2π √(r0 e0 / λ).
 
     Parameters
@@ -45,15 +46,46 @@ def klingel_wavelength(conicity, r0: float, e0: float):
     return 2.0 * np.pi * np.sqrt(r0 * e0 / np.asarray(conicity, dtype=float))
 
 
-def equivalent_conicity(y: np.ndarray, delta_r: np.ndarray, amplitudes) -> np.ndarray:
-    """tan γe at each amplitude ŷ (m) from Δr(y) on an increasing grid y (m); NaN beyond the grid."""
+def equivalent_conicity(
+    y: npt.ArrayLike, delta_r: npt.ArrayLike, amplitudes: npt.ArrayLike
+) -> np.ndarray:
+    """Equivalent conicity tan γe (EN 15302) from a rolling radius difference function.
+
+    Parameters
+    ----------
+    y : array_like, shape (n,)
+        Lateral displacements (m), increasing.
+    delta_r : array_like, shape (n,)
+        Δr(y) = r_left − r_right (m).
+    amplitudes : array_like
+        Amplitudes ŷ of the kinematic motion (m).
+
+    Returns
+    -------
+    ndarray, shape (len(amplitudes),)
+        tan γe (dimensionless) per amplitude; NaN where the motion leaves the grid.
+
+    Examples
+    --------
+    A cone of conicity λ, Δr = 2λy, gives λ at every amplitude:
+
+    >>> y = np.linspace(-0.01, 0.01, 2001)
+    >>> [round(float(c), 3) for c in equivalent_conicity(y, 2 * 0.15 * y, [0.002, 0.006])]
+    [0.15, 0.15]
+    """
     y, dr = np.asarray(y, dtype=float), np.asarray(delta_r, dtype=float)
     S = np.concatenate([[0.0], np.cumsum(0.5 * (dr[1:] + dr[:-1]) * np.diff(y))])
-    Sat = lambda v: np.interp(v, y, S)
-    out = []
+
+    def Sat(v: npt.ArrayLike) -> np.ndarray:
+        return np.interp(np.asarray(v, dtype=float), y, S)
+
+    out: list[float] = []
     for amp in np.atleast_1d(np.asarray(amplitudes, dtype=float)):
         lo, hi = y[0] + amp, y[-1] - amp
-        balance = lambda m, amp=amp: Sat(m + amp) - Sat(m - amp)
+
+        def balance(m: float, amp: float = amp) -> float:
+            return float(Sat(m + amp) - Sat(m - amp))
+
         if not (amp > 0 and lo < hi and balance(lo) <= 0.0 <= balance(hi)):
             out.append(np.nan)
             continue
@@ -65,5 +97,5 @@ def equivalent_conicity(y: np.ndarray, delta_r: np.ndarray, amplitudes) -> np.nd
         yy = m + amp * np.sin(_THETA)
         head = np.maximum(Sat(m + amp) - Sat(yy), 1e-30)
         half = 0.5 * np.pi * np.sum(_WEIGHTS * amp * np.cos(_THETA) / np.sqrt(head))
-        out.append((np.pi / half) ** 2)  # λ = 2·half (e0 r0 = 1): tan γe = 4π²/λ²
+        out.append(float((np.pi / half) ** 2))  # λ = 2·half (e0 r0 = 1): tan γe = 4π²/λ²
     return np.array(out)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
+import numpy.typing as npt
 
 from railride.jit import njit
 
@@ -42,7 +43,9 @@ POLACH_DRY = Polach(kA=1.00, kS=0.40, mu0=0.55, A=0.40, B=0.60)
 POLACH_WET = Polach(kA=0.30, kS=0.10, mu0=0.30, A=0.40, B=0.20)
 
 
-def kalker_coefficients(a_over_b, nu):
+def kalker_coefficients(
+    a_over_b: npt.ArrayLike, nu: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Kalker's creepage coefficients, linear in his table.
 
     Parameters
@@ -72,7 +75,10 @@ def kalker_coefficients(a_over_b, nu):
 
 
 @njit(cache=True)
-def _coeff(g, nu, Q, C, NU, out3):
+def _coeff(
+    g: float, nu: float, Q: np.ndarray, C: np.ndarray, NU: np.ndarray, out3: np.ndarray
+) -> None:
+    """C11, C22, C23 at a/b = ``g`` and ``nu`` into ``out3``: bilinear in Kalker's table."""
     q = g if g <= 1.0 else 2.0 - 1.0 / g
     q = min(max(q, Q[0]), Q[-1])
     i = min(int((q - Q[0]) / (Q[1] - Q[0])), Q.size - 2)  # the rows are 0.1 apart in q
@@ -86,14 +92,27 @@ def _coeff(g, nu, Q, C, NU, out3):
 
 
 @njit(cache=True)
-def _coefficients(g, nu, Q, C, NU, out):
+def _coefficients(
+    g: np.ndarray, nu: float, Q: np.ndarray, C: np.ndarray, NU: np.ndarray, out: np.ndarray
+) -> None:
     c3 = np.empty(3)
     for k in range(g.size):
         _coeff(g[k], nu, Q, C, NU, c3)
         out[0, k], out[1, k], out[2, k] = c3[0], c3[1], c3[2]
 
 
-def kalker_linear(a, b, N, mu, G, nu, xi, eta, phi, saturate=True):
+def kalker_linear(
+    a: npt.ArrayLike,
+    b: npt.ArrayLike,
+    N: npt.ArrayLike,
+    mu: npt.ArrayLike,
+    G: float,
+    nu: float,
+    xi: npt.ArrayLike,
+    eta: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    saturate: bool = True,
+) -> tuple[np.ndarray, np.ndarray]:
     """Creep forces by Kalker's linear theory, saturated towards μN unless told not to.
 
     Fx = −G a b C11 ξ, Fy = −G a b (C22 η + √(ab) C23 φ); the saturation is the
@@ -135,8 +154,15 @@ def kalker_linear(a, b, N, mu, G, nu, xi, eta, phi, saturate=True):
     """
     args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, N, mu, xi, eta, phi)))
     Fx, Fy = np.empty(args[0].shape), np.empty(args[0].shape)
+    a_, b_, N_, mu_, xi_, eta_, phi_ = (v.ravel() for v in args)
     _linear(
-        *(v.ravel() for v in args),
+        a_,
+        b_,
+        N_,
+        mu_,
+        xi_,
+        eta_,
+        phi_,
         float(G),
         float(nu),
         bool(saturate),
@@ -150,7 +176,23 @@ def kalker_linear(a, b, N, mu, G, nu, xi, eta, phi, saturate=True):
 
 
 @njit(cache=True, fastmath=True)
-def _linear(a, b, N, mu, xi, eta, phi, G, nu, saturate, Q, C, NU, Fx, Fy):
+def _linear(
+    a: np.ndarray,
+    b: np.ndarray,
+    N: np.ndarray,
+    mu: np.ndarray,
+    xi: np.ndarray,
+    eta: np.ndarray,
+    phi: np.ndarray,
+    G: float,
+    nu: float,
+    saturate: bool,
+    Q: np.ndarray,
+    C: np.ndarray,
+    NU: np.ndarray,
+    Fx: np.ndarray,
+    Fy: np.ndarray,
+) -> None:
     c3 = np.empty(3)
     for k in range(a.size):
         _coeff(a[k] / b[k], nu, Q, C, NU, c3)
@@ -164,9 +206,29 @@ def _linear(a, b, N, mu, xi, eta, phi, G, nu, saturate, Q, C, NU, Fx, Fy):
 
 
 @njit(cache=True, fastmath=True)
-def johnson_vermeulen(force, cap):
-    """Factor that saturates a linear creep force ``force`` (N, ≥ 0) towards ``cap`` = μN:
-    F = μN(u − u²/3 + u³/27) for u = force/μN < 3, μN beyond (Shen–Hedrick–Elkins)."""
+def johnson_vermeulen(force: float, cap: float) -> float:
+    """Factor that saturates a linear creep force towards μN (Shen–Hedrick–Elkins):
+    F = μN(u − u²/3 + u³/27) for u = force/μN < 3, μN beyond.
+
+    Parameters
+    ----------
+    force : float
+        The linear creep force's magnitude (N, ≥ 0).
+    cap : float
+        μN (N).
+
+    Returns
+    -------
+    float
+        The factor F / force (dimensionless): 1 for no force, 0 without friction.
+
+    Examples
+    --------
+    At u = 3 the force reaches μN:
+
+    >>> johnson_vermeulen(3.0, 1.0) * 3.0
+    1.0
+    """
     if force <= 0.0:
         return 1.0
     if cap <= 0.0:
@@ -175,19 +237,98 @@ def johnson_vermeulen(force, cap):
     return (1.0 - u / 3.0 + u * u / 27.0) if u < 3.0 else 1.0 / u
 
 
-def fastsim(a, b, N, mu, G, nu, xi, eta, phi, nx: int = 10, ny: int = 10):
-    """(Fx, Fy) by Kalker's FASTSIM on nx × ny elements, parabolic pressure ∝ (1 − x²/a² − y²/b²)
-    scaled so that the elements carry N (so full slip gives μN exactly)."""
+def fastsim(
+    a: npt.ArrayLike,
+    b: npt.ArrayLike,
+    N: npt.ArrayLike,
+    mu: npt.ArrayLike,
+    G: float,
+    nu: float,
+    xi: npt.ArrayLike,
+    eta: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    nx: int = 10,
+    ny: int = 10,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Creep forces by Kalker's FASTSIM on nx × ny elements, parabolic pressure
+    ∝ (1 − x²/a² − y²/b²) scaled so that the elements carry N (so full slip gives μN
+    exactly).
+
+    Parameters
+    ----------
+    a, b : array_like
+        Semi-axes of the contact ellipse (m), a along the rolling direction.
+    N : array_like
+        Normal force (N).
+    mu : array_like
+        Friction coefficient.
+    G : float
+        Shear modulus (Pa).
+    nu : float
+        Poisson's ratio.
+    xi, eta : array_like
+        Longitudinal and lateral creepages (dimensionless).
+    phi : array_like
+        Spin creepage (1/m).
+    nx, ny : int, default 10
+        Elements along and across the rolling direction.
+
+    Returns
+    -------
+    Fx, Fy : ndarray
+        Longitudinal and lateral creep forces on the wheel (N), broadcast over the inputs.
+
+    Examples
+    --------
+    Full slip: the force is μN, against the creepage.
+
+    >>> Fx, Fy = fastsim(0.006, 0.006, 1e5, 0.3, 8e10, 0.28, 0.1, 0.0, 0.0)
+    >>> round(float(Fx)), abs(float(Fy)) < 1e-9
+    (-30000, True)
+    """
     args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, N, mu, xi, eta, phi)))
     Fx, Fy = np.empty(args[0].shape), np.empty(args[0].shape)
+    a_, b_, N_, mu_, xi_, eta_, phi_ = (v.ravel() for v in args)
     _fastsim(
-        *(v.ravel() for v in args), float(G), float(nu), nx, ny, _Q, _C, _NU, Fx.ravel(), Fy.ravel()
+        a_,
+        b_,
+        N_,
+        mu_,
+        xi_,
+        eta_,
+        phi_,
+        float(G),
+        float(nu),
+        nx,
+        ny,
+        _Q,
+        _C,
+        _NU,
+        Fx.ravel(),
+        Fy.ravel(),
     )
     return Fx, Fy
 
 
 @njit(cache=True, fastmath=True)
-def _fastsim(a, b, N, mu, xi, eta, phi, G, nu, nx, ny, Q, C, NU, Fx, Fy):
+def _fastsim(
+    a: np.ndarray,
+    b: np.ndarray,
+    N: np.ndarray,
+    mu: np.ndarray,
+    xi: np.ndarray,
+    eta: np.ndarray,
+    phi: np.ndarray,
+    G: float,
+    nu: float,
+    nx: int,
+    ny: int,
+    Q: np.ndarray,
+    C: np.ndarray,
+    NU: np.ndarray,
+    Fx: np.ndarray,
+    Fy: np.ndarray,
+) -> None:
     c3 = np.empty(3)
     for k in range(a.size):
         A, Bk = a[k], b[k]
@@ -231,17 +372,70 @@ def _fastsim(a, b, N, mu, xi, eta, phi, G, nu, nx, ny, Q, C, NU, Fx, Fy):
         Fx[k], Fy[k] = fx, fy
 
 
-def polach(a, b, N, G, nu, xi, eta, phi, speed, params: Polach = POLACH_DRY):
-    """(Fx, Fy) by Polach's method (2005) with falling friction at slip velocity speed·|s| (m/s).
-    Spin enters as its Kalker-linear equivalent lateral creepage √(ab) C23/C22 φ (reconstructed:
-    Polach's separate spin force is not implemented)."""
+def polach(
+    a: npt.ArrayLike,
+    b: npt.ArrayLike,
+    N: npt.ArrayLike,
+    G: float,
+    nu: float,
+    xi: npt.ArrayLike,
+    eta: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    speed: npt.ArrayLike,
+    params: Polach = POLACH_DRY,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Creep forces by Polach's method (2005) with falling friction at the slip velocity
+    speed·|s|. Spin enters as its Kalker-linear equivalent lateral creepage
+    √(ab) C23/C22 φ (reconstructed: Polach's separate spin force is not implemented).
+
+    Parameters
+    ----------
+    a, b : array_like
+        Semi-axes of the contact ellipse (m), a along the rolling direction.
+    N : array_like
+        Normal force (N).
+    G : float
+        Shear modulus (Pa).
+    nu : float
+        Poisson's ratio.
+    xi, eta : array_like
+        Longitudinal and lateral creepages (dimensionless).
+    phi : array_like
+        Spin creepage (1/m).
+    speed : array_like
+        Rolling speed (m/s).
+    params : Polach, default POLACH_DRY
+        Reduction factors and friction law.
+
+    Returns
+    -------
+    Fx, Fy : ndarray
+        Longitudinal and lateral creep forces on the wheel (N), broadcast over the inputs.
+
+    Examples
+    --------
+    No creepage, no force; large creepage at rest (no falling friction yet) tends to μ0·N:
+
+    >>> [float(f) for f in polach(0.006, 0.006, 1e5, 8e10, 0.28, 0.0, 0.0, 0.0, 30.0)]
+    [0.0, 0.0]
+    >>> Fx, _ = polach(0.006, 0.006, 1e5, 8e10, 0.28, 100.0, 0.0, 0.0, 0.0)
+    >>> bool(abs(Fx / (-0.55 * 1e5) - 1.0) < 1e-3)
+    True
+    """
     args = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (a, b, N, xi, eta, phi, speed))
     )
     Fx, Fy = np.empty(args[0].shape), np.empty(args[0].shape)
     p = params
+    a_, b_, N_, xi_, eta_, phi_, speed_ = (v.ravel() for v in args)
     _polach(
-        *(v.ravel() for v in args),
+        a_,
+        b_,
+        N_,
+        xi_,
+        eta_,
+        phi_,
+        speed_,
         float(G),
         float(nu),
         p.kA,
@@ -259,7 +453,27 @@ def polach(a, b, N, G, nu, xi, eta, phi, speed, params: Polach = POLACH_DRY):
 
 
 @njit(cache=True, fastmath=True)
-def _polach(a, b, N, xi, eta, phi, speed, G, nu, kA, kS, mu0, Af, Bf, Q, C, NU, Fx, Fy):
+def _polach(
+    a: np.ndarray,
+    b: np.ndarray,
+    N: np.ndarray,
+    xi: np.ndarray,
+    eta: np.ndarray,
+    phi: np.ndarray,
+    speed: np.ndarray,
+    G: float,
+    nu: float,
+    kA: float,
+    kS: float,
+    mu0: float,
+    Af: float,
+    Bf: float,
+    Q: np.ndarray,
+    C: np.ndarray,
+    NU: np.ndarray,
+    Fx: np.ndarray,
+    Fy: np.ndarray,
+) -> None:
     c3 = np.empty(3)
     for k in range(a.size):
         _coeff(a[k] / b[k], nu, Q, C, NU, c3)

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from railride.contact.profiles import Profile
 from railride.jit import njit
@@ -29,6 +30,10 @@ JUMP = 1e-3  # m: a contact point moving more than this between steps jumps
 FLANGE_ANGLE = np.radians(45.0)  # contact angle above which the contact is on the flange
 ROLL_BRACKET = 0.04  # rad: the roll is sought within ±this
 COARSE = 5  # grid points: the roll search scans every 5th (0.25 mm)
+
+Geo = tuple[float, float, np.ndarray, float, float, np.ndarray, float, float, float]
+"""What the kernels read of a `Track`: wheel s0, ds, height; rail s0, ds, height (m, on
+their grids); wheel offset, rail offset, taping-line radius (m)."""
 
 
 @dataclass(frozen=True)
@@ -107,9 +112,15 @@ class ContactTable:
         hit = (self.angle_left > FLANGE_ANGLE) | (self.angle_right > FLANGE_ANGLE)
         return float(np.min(np.abs(self.y[hit]))) if hit.any() else float("nan")
 
-    def curvature_sums(self):
-        """Hertz curvature sums (A, B) of the left and right contacts (1/m): A = cos δ / (2r), the
-        wheel's curvature in the rolling direction (Meusnier); B = half the lateral curvatures' sum."""
+    def curvature_sums(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hertz curvature sums of the left and right contacts: A = cos δ / (2r), the wheel's
+        curvature in the rolling direction (Meusnier); B = half the lateral curvatures' sum.
+
+        Returns
+        -------
+        A_left, B_left, A_right, B_right : ndarray, shape (n,)
+            The sums (1/m) per y of the table, the input of `railride.contact.hertz.ellipse`.
+        """
         return (
             np.cos(self.angle_left) / (2 * self.r_left),
             0.5 * (self.curvature_wheel_left + self.curvature_rail_left),
@@ -117,31 +128,73 @@ class ContactTable:
             0.5 * (self.curvature_wheel_right + self.curvature_rail_right),
         )
 
-    def lookup(self, y):
-        """Δr, roll, contact angles (left, right) at y (m) by linear interpolation: the time-integration view."""
-        return tuple(
-            np.interp(y, self.y, v)
-            for v in (self.delta_r, self.roll, self.angle_left, self.angle_right)
+    def lookup(self, y: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The table at y by linear interpolation: the time-integration view.
+
+        Parameters
+        ----------
+        y : array_like
+            Lateral displacements (m, left).
+
+        Returns
+        -------
+        delta_r, roll, angle_left, angle_right : ndarray
+            Δr (m), roll (rad), contact angles (rad), the shape of ``y``.
+        """
+        x = np.asarray(y, dtype=float)
+        return (
+            np.interp(x, self.y, self.delta_r),
+            np.interp(x, self.y, self.roll),
+            np.interp(x, self.y, self.angle_left),
+            np.interp(x, self.y, self.angle_right),
         )
 
 
-def contact_table(track: Track, y: np.ndarray, yaw=0.0) -> ContactTable:
-    """Rigid contact geometry at each lateral displacement y (m) and yaw (rad, scalar or per y)."""
-    ws0, dws, hw = track.wheel.resampled(track.grid)
-    rs0, drs, zr = track.rail.resampled(track.grid)
-    geo = (ws0, dws, hw, rs0, drs, zr, track.wheel_offset, track.rail_offset, track.r0)
+def contact_table(track: Track, y: npt.ArrayLike, yaw: npt.ArrayLike = 0.0) -> ContactTable:
+    """Rigid contact geometry of a wheelset on its track.
+
+    Parameters
+    ----------
+    track : Track
+        Profiles and their placement.
+    y : array_like, shape (n,)
+        Lateral displacements of the wheelset (m, left).
+    yaw : array_like, default 0.0
+        Yaw angle (rad): a scalar, or one per y.
+
+    Returns
+    -------
+    ContactTable
+        Roll, lift, rolling radii, contact angles, contact points and profile curvatures,
+        one value per y.
+
+    Raises
+    ------
+    ValueError
+        The rail profile does not reach the gauge depth (`Track.rail_offset`).
+
+    """
+    geo = _geo(track)
+    ws0, dws, hw, rs0, drs, zr = geo[:6]
     y = np.asarray(y, dtype=float)
     yy = np.concatenate([[0.0], y])  # the centred position first, for z
     psi = np.concatenate([[0.0], np.broadcast_to(np.asarray(yaw, dtype=float), y.shape)])
     phi, zc, iL, iR, jL, jR, ycL, ycR, thL, thR = _solve(yy, psi, geo)
-    sw = lambda i: ws0 + dws * i
+
+    def sw(i: np.ndarray) -> np.ndarray:
+        return ws0 + dws * i
+
+    def at(arr: np.ndarray, s0: float, ds: float, s: np.ndarray) -> np.ndarray:
+        return np.interp(s, s0 + ds * np.arange(arr.size), arr)
+
+    def curv(d1: np.ndarray, d2: np.ndarray) -> np.ndarray:
+        return -d2 / (1.0 + d1**2) ** 1.5
+
     hw1, hw2 = np.gradient(hw, dws), np.gradient(np.gradient(hw, dws), dws)
     zr1, zr2 = np.gradient(zr, drs), np.gradient(np.gradient(zr, drs), drs)
-    at = lambda arr, s0, ds, s: np.interp(s, s0 + ds * np.arange(arr.size), arr)
     sL, sR = sw(iL), sw(iR)
     srL, srR = ycL - track.rail_offset, -ycR - track.rail_offset
     slope_L, slope_R = at(hw1, ws0, dws, sL), at(hw1, ws0, dws, sR)
-    curv = lambda d1, d2: -d2 / (1.0 + d1**2) ** 1.5
     rL, rR = track.r0 + at(hw, ws0, dws, sL), track.r0 + at(hw, ws0, dws, sR)
     return ContactTable(
         y=y,
@@ -168,7 +221,7 @@ def contact_table(track: Track, y: np.ndarray, yaw=0.0) -> ContactTable:
 
 
 @njit(cache=True)
-def _rail(Y, side, geo):
+def _rail(Y: float, side: float, geo: Geo) -> tuple[float, float]:
     """Rail height and slope dZ/dY at global lateral position Y on one side; (inf, 0) off the rail."""
     zr, drs, rs0, er = geo[5], geo[4], geo[3], geo[7]
     v = (side * Y - er - rs0) / drs
@@ -180,7 +233,7 @@ def _rail(Y, side, geo):
 
 
 @njit(cache=True, inline="always")
-def _sincos(theta):
+def _sincos(theta: float) -> tuple[float, float]:
     """sin θ, cos θ for the small contact angles around a yawed wheel (|θ| < 0.2: error < 3e-9)."""
     t2 = theta * theta
     return theta * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0)), 1.0 - t2 / 2.0 * (
@@ -189,7 +242,17 @@ def _sincos(theta):
 
 
 @njit(cache=True, inline="always")
-def _gap_point(rho, yb, y, c, sn, cy, sy, side, geo):
+def _gap_point(
+    rho: float,
+    yb: float,
+    y: float,
+    c: float,
+    sn: float,
+    cy: float,
+    sy: float,
+    side: float,
+    geo: Geo,
+) -> tuple[float, float, float]:
     """(gap, θ, Y) of one wheel circle (radius rho at lateral yb from the centre, +1 left / −1 right
     side) over its rail, z = 0, with cos/sin of roll (c, sn) and yaw (cy, sy); Y where it touches.
 
@@ -209,7 +272,9 @@ def _gap_point(rho, yb, y, c, sn, cy, sy, side, geo):
 
 
 @njit(cache=True)
-def _gap_at(u, y, phi, psi, side, geo):
+def _gap_at(
+    u: float, y: float, phi: float, psi: float, side: float, geo: Geo
+) -> tuple[float, float, float]:
     """(gap, θ, Y of the contact) at the fractional wheel grid index u."""
     ws0, dws, hw, ew, r0 = geo[0], geo[1], geo[2], geo[6], geo[8]
     k = min(max(int(np.floor(u)), 0), hw.size - 2)
@@ -229,7 +294,9 @@ def _gap_at(u, y, phi, psi, side, geo):
 
 
 @njit(cache=True)
-def _gaps(y, phi, psi, side, geo, gap, stride=1):
+def _gaps(
+    y: float, phi: float, psi: float, side: float, geo: Geo, gap: np.ndarray, stride: int = 1
+) -> None:
     """The gap at every stride-th wheel grid point, with the trigonometry of φ and ψ taken once."""
     ws0, dws, hw, ew, r0 = geo[0], geo[1], geo[2], geo[6], geo[8]
     c, sn, cy, sy = np.cos(phi), np.sin(phi), np.cos(psi), np.sin(psi)
@@ -239,7 +306,9 @@ def _gaps(y, phi, psi, side, geo, gap, stride=1):
 
 
 @njit(cache=True)
-def _refined(i, y, phi, psi, side, geo, width=1):
+def _refined(
+    i: float, y: float, phi: float, psi: float, side: float, geo: Geo, width: int = 1
+) -> tuple[float, float]:
     """(index, gap) of the continuous minimum near grid point i: golden section on [i − width, i + width]."""
     lo, hi = max(i - float(width), 0.0), min(i + float(width), geo[2].size - 1.0)
     g = 0.3819660112501051
@@ -259,7 +328,7 @@ def _refined(i, y, phi, psi, side, geo, width=1):
 
 
 @njit(cache=True)
-def _second(gap, first, apart):
+def _second(gap: np.ndarray, first: int, apart: int) -> int:
     """Index of the lowest other local minimum within SECOND_POINT_GAP of the first, or −1."""
     best, bi = np.inf, -1
     g0 = gap[first]
@@ -271,17 +340,17 @@ def _second(gap, first, apart):
 
 
 @njit(cache=True)
-def _imbalance(y, phi, psi, geo, gL, gR):
+def _imbalance(y: float, phi: float, psi: float, geo: Geo, gL: np.ndarray, gR: np.ndarray) -> float:
     """Left minus right minimum gap; the search scans every COARSE-th grid point, then refines."""
     _gaps(y, phi, psi, 1.0, geo, gL, COARSE)
     _gaps(y, phi, psi, -1.0, geo, gR, COARSE)
-    left = _refined(np.argmin(gL) * COARSE, y, phi, psi, 1.0, geo, COARSE)[1]
-    right = _refined(np.argmin(gR) * COARSE, y, phi, psi, -1.0, geo, COARSE)[1]
+    left = _refined(int(np.argmin(gL)) * COARSE, y, phi, psi, 1.0, geo, COARSE)[1]
+    right = _refined(int(np.argmin(gR)) * COARSE, y, phi, psi, -1.0, geo, COARSE)[1]
     return left - right
 
 
 @njit(cache=True)
-def _roll(y, psi, geo, gL, gR):
+def _roll(y: float, psi: float, geo: Geo, gL: np.ndarray, gR: np.ndarray) -> float:
     """The roll (rad) at which both wheels touch: Illinois regula falsi on the gap imbalance,
     which rises with roll (lifting the left wheel opens its gap and closes the right one)."""
     lo, hi = -ROLL_BRACKET, ROLL_BRACKET
@@ -309,7 +378,9 @@ def _roll(y, psi, geo, gL, gR):
 
 
 @njit(cache=True)
-def _solve(ys, psis, geo):
+def _solve(ys: np.ndarray, psis: np.ndarray, geo: Geo) -> tuple[np.ndarray, ...]:
+    """Per (y, ψ): roll, centre height, wheel grid indices of the contacts (left, right),
+    of the second points (−1: none), contact Y and θ (left, right)."""
     n = ys.size
     phi, zc, iL, iR = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     yc, th = np.empty((2, n)), np.empty((2, n))
@@ -322,7 +393,7 @@ def _solve(ys, psis, geo):
         p = _roll(y, psi, geo, gL, gR)
         _gaps(y, p, psi, 1.0, geo, gL)
         _gaps(y, p, psi, -1.0, geo, gR)
-        a, b = np.argmin(gL), np.argmin(gR)
+        a, b = int(np.argmin(gL)), int(np.argmin(gR))
         iL[m], left = _refined(a, y, p, psi, 1.0, geo)
         iR[m], right = _refined(b, y, p, psi, -1.0, geo)
         phi[m], zc[m] = p, -0.5 * (left + right)
@@ -334,6 +405,13 @@ def _solve(ys, psis, geo):
     return phi, zc, iL, iR, jL, jR, yc[0], yc[1], th[0], th[1]
 
 
+def _geo(track: Track) -> Geo:
+    """The track as the kernels read it: both profiles resampled on its grid, the offsets."""
+    ws0, dws, hw = track.wheel.resampled(track.grid)
+    rs0, drs, zr = track.rail.resampled(track.grid)
+    return (ws0, dws, hw, rs0, drs, zr, track.wheel_offset, track.rail_offset, track.r0)
+
+
 def separation(
     track: Track,
     table: ContactTable,
@@ -341,14 +419,36 @@ def separation(
     side: str = "left",
     half_width: float = 0.015,
     step: float = 2e-5,
-):
-    """Undeformed separation f(t) (m) between wheel and rail normal to the contact plane at contact k of
-    a table, over the tangent coordinate t (m, outward, 0 at the contact): the input of a non-Hertzian
-    normal contact (kik_piotrowski.patch). Yaw is neglected here."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """Undeformed separation between wheel and rail normal to the contact plane at one
+    contact of a table: the input of a non-Hertzian normal contact
+    (`railride.contact.kik_piotrowski.patch`). Yaw is neglected here.
+
+    Parameters
+    ----------
+    track : Track
+        The profiles the table was computed for.
+    table : ContactTable
+        The contact geometry.
+    k : int
+        Index of the contact (of ``table.y``).
+    side : {"left", "right"}, default "left"
+        Which wheel.
+    half_width : float, default 0.015
+        The tangent coordinate's range, ±half_width (m).
+    step : float, default 2e-5
+        Its spacing (m).
+
+    Returns
+    -------
+    t : ndarray, shape (m,)
+        Tangent coordinate (m, outward, 0 at the contact).
+    f : ndarray, shape (m,)
+        Separation (m, ≥ 0, 0 at the contact).
+    """
     sign = 1.0 if side == "left" else -1.0
-    ws0, dws, hw = track.wheel.resampled(track.grid)
-    rs0, drs, zr = track.rail.resampled(track.grid)
-    geo = (ws0, dws, hw, rs0, drs, zr, track.wheel_offset, track.rail_offset, track.r0)
+    geo = _geo(track)
+    ws0, dws, hw = geo[:3]
     y, phi = float(table.y[k]), float(table.roll[k])
     gap = np.empty(hw.size)
     _gaps(y, phi, 0.0, sign, geo, gap)

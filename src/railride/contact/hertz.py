@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.special import ellipe, ellipk
 
 _K = np.geomspace(1e-3, 1.0, 4001)[:-1]  # b/a < 1: the table B/A(b/a)
@@ -47,7 +48,7 @@ def combined_modulus(
     nu1 : float
         Its Poisson's ratio.
     E2, nu2 : float, optional
-        Those of the second body (default: the first's).
+        Those of the second body (each by default the first's).
 
     Returns
     -------
@@ -61,12 +62,45 @@ def combined_modulus(
     >>> round(combined_modulus(210e9, 0.3) / 1e9, 2)
     115.38
     """
-    E2, nu2 = (E1, nu1) if E2 is None else (E2, nu2)
+    E2 = E1 if E2 is None else E2
+    nu2 = nu1 if nu2 is None else nu2
     return 1.0 / ((1 - nu1**2) / E1 + (1 - nu2**2) / E2)
 
 
-def ellipse(A, B, N, E_star: float) -> Ellipse:
-    """Hertz ellipse for curvature sums A, B (1/m, > 0), normal force N (N) and E* (Pa)."""
+def ellipse(A: npt.ArrayLike, B: npt.ArrayLike, N: npt.ArrayLike, E_star: float) -> Ellipse:
+    """The Hertz contact ellipse.
+
+    Parameters
+    ----------
+    A : array_like
+        Curvature sum along the rolling direction (1/m, > 0).
+    B : array_like
+        Curvature sum across it (1/m, > 0).
+    N : array_like
+        Normal force (N); broadcast with A and B.
+    E_star : float
+        Combined modulus E* (Pa), `combined_modulus`.
+
+    Returns
+    -------
+    Ellipse
+        Semi-axes a, b (m), peak pressure p0 (Pa), approach (m), Hertz coefficients m, n,
+        broadcast over the inputs.
+
+    Raises
+    ------
+    ValueError
+        A or B not positive.
+
+    Examples
+    --------
+    Equal sums give a circle, a³ = 3N/(8E*A), with p0 = 3N/(2πa²):
+
+    >>> e = ellipse(50.0, 50.0, 1e5, 1.15e11)
+    >>> a = (3 * 1e5 / (8 * 1.15e11 * 50.0)) ** (1 / 3)
+    >>> round(float(e.a / a), 6), round(float(e.b / a), 6), round(float(e.p0 * 2 * np.pi * a**2 / 3e5), 6)
+    (1.0, 1.0, 1.0)
+    """
     A, B, N = (np.asarray(v, dtype=float) for v in (A, B, N))
     if np.any(A <= 0) or np.any(B <= 0):
         raise ValueError("Hertz contact needs positive curvature sums A and B")

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import brentq
 
 EPSILON = 0.55  # Kik & Piotrowski 2008: virtual penetration / approach
@@ -42,16 +43,30 @@ class Patch:
 
     @property
     def area(self) -> float:
+        """Contact area (m²)."""
         return float(np.sum(2.0 * self.half_length) * self.dy)
 
     @property
     def width(self) -> float:
+        """Lateral extent of the strips in contact (m)."""
         inside = self.half_length > 0
         return float((np.count_nonzero(inside)) * self.dy)
 
-    def pressure(self, x, y):
-        """Pressure (Pa) at (x, y) (m)."""
-        l = np.interp(y, self.y, self.half_length, left=0.0, right=0.0)
+    def pressure(self, x: npt.ArrayLike, y: npt.ArrayLike) -> np.ndarray:
+        """The pressure: semi-elliptical along x on each strip.
+
+        Parameters
+        ----------
+        x, y : array_like
+            Points (m): x along the rolling direction from the point of first contact, y
+            across; broadcast together.
+
+        Returns
+        -------
+        ndarray
+            p (Pa), 0 outside the patch.
+        """
+        l = np.interp(np.asarray(y, dtype=float), self.y, self.half_length, left=0.0, right=0.0)
         lmax = np.max(self.half_length)
         with np.errstate(invalid="ignore", divide="ignore"):
             q = np.where(
@@ -60,12 +75,14 @@ class Patch:
         return self.p0 * np.sqrt(np.maximum(q, 0.0))
 
 
-def _strips(y, f, A, virtual):
+def _strips(y: np.ndarray, f: np.ndarray, A: float, virtual: float) -> np.ndarray:
     """Half-lengths l(y) of the interpenetration region at virtual penetration `virtual`."""
     return np.sqrt(np.maximum(virtual - f, 0.0) / A)
 
 
-def _response(y, dy, l, lmax, x0=0.0):
+def _response(
+    y: np.ndarray, dy: float, l: np.ndarray, lmax: float, x0: float = 0.0
+) -> tuple[float, float]:
     """∬ (p/p0)/r dA at the origin, and ∬ (p/p0) dA, for the semi-elliptical strips l(y)."""
     inside = l > 0
     yc, lc = y[inside], l[inside]
@@ -80,16 +97,57 @@ def _response(y, dy, l, lmax, x0=0.0):
 
 
 def patch(
-    y: np.ndarray, f: np.ndarray, A: float, N: float, E_star: float, epsilon: float = EPSILON
+    y: npt.ArrayLike,
+    f: npt.ArrayLike,
+    A: float,
+    N: float,
+    E_star: float,
+    epsilon: float = EPSILON,
 ) -> Patch:
-    """The Kik–Piotrowski patch for lateral separation f(y) (m, on a uniform grid y, f(0) = 0), curvature
-    sum A (1/m) along the rolling direction, normal force N (N) and combined modulus E* (Pa)."""
+    """The Kik–Piotrowski patch of a lateral separation.
+
+    Parameters
+    ----------
+    y : array_like, shape (n,)
+        Uniform lateral grid (m), through 0 (the point of first contact).
+    f : array_like, shape (n,)
+        Lateral separation f(y) (m, ≥ 0, f(0) = 0), e.g. from
+        `railride.contact.geometry.separation`.
+    A : float
+        Curvature sum along the rolling direction (1/m, > 0).
+    N : float
+        Normal force (N, > 0).
+    E_star : float
+        Combined modulus E* (Pa), `railride.contact.hertz.combined_modulus`.
+    epsilon : float, default EPSILON
+        Virtual penetration over approach (Kik & Piotrowski: 0.55; 0.5 gives Hertz for a
+        quadratic f).
+
+    Returns
+    -------
+    Patch
+        Strips, peak pressure, approach.
+
+    Raises
+    ------
+    ValueError
+        A or N not positive, f negative, or y not uniform.
+
+    Examples
+    --------
+    With f = A y² and ε = ½ it is Hertz's circle, a³ = 3N/(8 E* A):
+
+    >>> y = np.linspace(-0.01, 0.01, 401)
+    >>> p = patch(y, 50.0 * y**2, 50.0, 1e5, 1.15e11, epsilon=0.5)
+    >>> round(float(np.max(p.half_length)) / (3 * 1e5 / (8 * 1.15e11 * 50.0)) ** (1 / 3), 2)
+    1.0
+    """
     y, f = np.asarray(y, dtype=float), np.asarray(f, dtype=float)
     dy = float(y[1] - y[0])
     if not (A > 0 and N > 0 and np.all(f >= -1e-12) and np.allclose(np.diff(y), dy)):
         raise ValueError("Kik–Piotrowski needs A > 0, N > 0, f ≥ 0 on a uniform grid")
 
-    def load(delta):
+    def load(delta: float) -> tuple[float, float, np.ndarray]:
         l = _strips(y, f, A, epsilon * delta)
         lmax = np.sqrt(epsilon * delta / A)
         displacement, integral = _response(y, dy, l, lmax)

@@ -20,8 +20,10 @@ import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from railride.errors import InputError
 from railride.jit import njit
@@ -43,17 +45,68 @@ class Profile:
     z: np.ndarray
     source: str
 
-    def at(self, s):
-        """z (m) at lateral positions s (m), linear between points; NaN outside the profile."""
-        return np.interp(s, self.s, self.z, left=np.nan, right=np.nan)
+    def at(self, s: npt.ArrayLike) -> np.ndarray:
+        """The profile's height, linear between its points.
+
+        Parameters
+        ----------
+        s : array_like
+            Lateral positions (m, + towards the field side).
+
+        Returns
+        -------
+        ndarray
+            z (m) at ``s``, its shape; NaN outside the profile.
+
+        Examples
+        --------
+        >>> p = Profile("wedge", "rail", np.array([0.0, 0.01]), np.array([0.0, 0.001]), "")
+        >>> p.at([0.005, 0.02]).tolist()
+        [0.0005, nan]
+        """
+        return np.interp(np.asarray(s, dtype=float), self.s, self.z, left=np.nan, right=np.nan)
 
     def resampled(self, ds: float = 5e-5) -> tuple[float, float, np.ndarray]:
-        """(s0, ds, z) on a uniform grid from the first point: what the contact kernels read."""
+        """The profile on a uniform grid from its first point: what the contact kernels read.
+
+        Parameters
+        ----------
+        ds : float, default 5e-5
+            Grid spacing (m).
+
+        Returns
+        -------
+        s0 : float
+            The first point's s (m).
+        ds : float
+            The spacing (m).
+        z : ndarray, shape (n,)
+            z (m) at s0 + i·ds, up to the last point.
+        """
         n = int(np.floor((self.s[-1] - self.s[0]) / ds)) + 1
         return float(self.s[0]), ds, np.interp(self.s[0] + ds * np.arange(n), self.s, self.z)
 
     def inclined(self, ratio: float) -> Profile:
-        """A rail turned towards the track centre by 1:ratio (ratio 0: unchanged)."""
+        """The rail turned towards the track centre by 1:``ratio``.
+
+        Parameters
+        ----------
+        ratio : float
+            The inclination's 1:ratio (20 or 40 in practice); 0: unchanged.
+
+        Returns
+        -------
+        Profile
+            The inclined rail as a wheel sees it from above (a flank turned under the head
+            becomes a wall).
+
+        Raises
+        ------
+        ValueError
+            The profile is a wheel's.
+        InputError
+            The inclined profile is not single-valued.
+        """
         if self.kind != "rail":
             raise ValueError("only a rail is inclined")
         if not ratio:
@@ -65,7 +118,7 @@ class Profile:
         return Profile(f"{self.name} 1:{ratio:g}", "rail", s, z, self.source)
 
 
-def _visible_from_above(s: np.ndarray, z: np.ndarray):
+def _visible_from_above(s: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The rail as a wheel sees it: a flank turned vertical or under the head (60E1's 1:20 flank
     at 1:20 inclination) becomes a wall below its upper edge, s nudged by 1 nm to stay increasing."""
     top = int(np.argmax(z))
@@ -80,7 +133,32 @@ def _visible_from_above(s: np.ndarray, z: np.ndarray):
 
 
 def load(spec: str, kind: str) -> Profile:
-    """A shipped profile by name (``s1002``, ``60e1``/``uic60``) or a file (.prw/.prr, text/CSV)."""
+    """A shipped profile by name, or a profile file.
+
+    Parameters
+    ----------
+    spec : str
+        ``s1002`` (wheel), ``60e1`` or ``uic60`` (rail), or a path to a SIMPACK .prw/.prr
+        or a two-column text/CSV file (mm).
+    kind : {"wheel", "rail"}
+        What the profile must be.
+
+    Returns
+    -------
+    Profile
+        s, z in m, in this module's conventions.
+
+    Raises
+    ------
+    InputError
+        A shipped profile of the other kind, no such file, or a file `read` refuses.
+
+    Examples
+    --------
+    >>> p = load("s1002", "wheel")
+    >>> p.kind, round(float(p.at(0.0)) * 1e3, 6)  # z = 0 at the taping line
+    ('wheel', 0.0)
+    """
     key = spec.lower()
     if key in SHIPPED:
         shipped_kind, filename = SHIPPED[key]
@@ -102,7 +180,26 @@ def load(spec: str, kind: str) -> Profile:
 
 
 def read(path: Path, kind: str) -> Profile:
-    """A measured or worn profile from a SIMPACK .prw/.prr or a two-column text/CSV file (mm)."""
+    """A measured or worn profile from a file.
+
+    Parameters
+    ----------
+    path : Path
+        A SIMPACK .prw/.prr or a two-column text/CSV file (y, z in mm, z down).
+    kind : {"wheel", "rail"}
+        How to turn it: a rail's z up, a wheel's flange towards the track centre.
+
+    Returns
+    -------
+    Profile
+        s, z in m, in this module's conventions.
+
+    Raises
+    ------
+    InputError
+        Fewer than 10 points, a span that is not mm of a wheel or rail, a non-number, a
+        profile that crosses itself or is not single-valued in y.
+    """
     text = path.read_text(errors="replace")
     if path.suffix.lower() in (".prw", ".prr"):
         y, z, mirror = _simpack_points(text, str(path))
@@ -139,7 +236,20 @@ def read(path: Path, kind: str) -> Profile:
 
 
 def check_points(s: np.ndarray, z: np.ndarray, source: str) -> None:
-    """Refuse a profile that is not single-valued over s (a wheel or rail must be, for contact)."""
+    """Refuse a profile that is not single-valued over s (a wheel or rail must be, for contact).
+
+    Parameters
+    ----------
+    s, z : ndarray, shape (n,)
+        The points (m).
+    source : str
+        What the error names.
+
+    Raises
+    ------
+    InputError
+        A non-finite value, or s not strictly increasing (the point named in mm).
+    """
     if not (np.all(np.isfinite(s)) and np.all(np.isfinite(z))):
         raise InputError("profile has non-finite values", source=source)
     bad = np.flatnonzero(np.diff(s) <= 0)
@@ -153,7 +263,7 @@ def check_points(s: np.ndarray, z: np.ndarray, source: str) -> None:
 
 
 @njit(cache=True)
-def _self_intersection(x, y):
+def _self_intersection(x: np.ndarray, y: np.ndarray) -> int:
     """Index of the first polyline segment that crosses a later non-adjacent one, or -1."""
     n = x.size - 1
     for i in range(n):
@@ -169,9 +279,10 @@ def _self_intersection(x, y):
     return -1
 
 
-def _simpack_points(text: str, source: str):
+def _simpack_points(text: str, source: str) -> tuple[np.ndarray, np.ndarray, bool]:
     """(y, z, mirrored) in the file's length unit converted to mm, from a SIMPACK profile file."""
-    factor, mirror, rows, inside = 1000.0, False, [], False
+    factor, mirror, inside = 1000.0, False, False
+    rows: list[list[float]] = []
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("!", 1)[0].strip()
         if line.startswith("units.len.f"):
@@ -193,8 +304,8 @@ def _simpack_points(text: str, source: str):
     return pts[:, 0], pts[:, 1], mirror
 
 
-def _text_points(text: str, source: str) -> np.ndarray:
-    rows = []
+def _text_points(text: str, source: str) -> tuple[np.ndarray, np.ndarray]:
+    rows: list[list[float]] = []
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
         if not line or line.startswith("!"):
@@ -221,7 +332,7 @@ def _numbers(line: str, source: str, number: int) -> list[float]:
     return values
 
 
-def _s1002(data: dict) -> Profile:
+def _s1002(data: dict[str, Any]) -> Profile:
     """Evaluate the piecewise S1002 definition on a 0.05 mm grid."""
     S = np.linspace(data["section"][-1]["from_mm"], data["section"][0]["to_mm"], 2601)
     F = np.full_like(S, np.nan)
@@ -238,7 +349,7 @@ def _s1002(data: dict) -> Profile:
     return Profile(data["name"], "wheel", S * 1e-3, F * 1e-3, data["source"])
 
 
-def _rail_60e1(data: dict) -> Profile:
+def _rail_60e1(data: dict[str, Any]) -> Profile:
     """Three tangent arcs from the crown outwards, then the flank; mirrored about the axis."""
     (r1, r2, r3), (x1, x2, x3) = data["radii_mm"], data["breakpoints_mm"]
     f1 = np.arcsin(x1 / r1)
