@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import typer
@@ -16,7 +17,8 @@ from railride.cli import app
 from railride.errors import InputError
 
 
-def _peak(f, H) -> dict:
+def _peak(f: np.ndarray, H: np.ndarray) -> dict[str, float]:
+    """Frequency (Hz) and magnitude of the largest |H|."""
     i = int(np.argmax(np.abs(H)))
     return {"frequency_hz": float(f[i]), "magnitude": float(np.abs(H[i]))}
 
@@ -27,8 +29,35 @@ def report(
     speed_kmh: float,
     spectrum_text: str | None,
     top_hz: float | None = None,
-) -> tuple[dict, dict]:
-    """The command's result as a JSON-ready dict, and the arrays for the plots."""
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The command's result, and the arrays for the plots.
+
+    Parameters
+    ----------
+    vehicle : str
+        A shipped vehicle name or a vehicle file path.
+    output : str
+        The output channel.
+    speed_kmh : float
+        Speed (km/h, > 0).
+    spectrum_text : str or None
+        A track spectrum (``family:level``), or None for the response alone.
+    top_hz : float, optional
+        Highest frequency (Hz, > 0); default the spectrum's V/λ_min, or 80 Hz.
+
+    Returns
+    -------
+    result : dict
+        JSON-ready: frequencies (Hz), per track component the magnitude (output unit per
+        m), phase (deg) and peak; with a spectrum its PSD, rms and ride indices.
+    arrays : dict
+        ``f`` (Hz), ``H`` per component, ``unit``, and with a spectrum ``G`` (unit²/Hz).
+
+    Raises
+    ------
+    InputError
+        A speed or top frequency not > 0, an unknown vehicle, output or spectrum.
+    """
     from railride.analysis.sweep import SpectralRoute, components_for, grid, resolve_outputs
     from railride.model.assembly import assemble
     from railride.track.spectra import parse_spectrum, spectrum
@@ -38,9 +67,8 @@ def report(
         raise InputError(f"must be > 0 km/h, got {speed_kmh}", key="--speed")
     if top_hz is not None and not top_hz > 0:
         raise InputError(f"must be > 0 Hz, got {top_hz}", key="--fmax")
-    family, level = (
-        parse_spectrum(spectrum_text, key="--spectrum") if spectrum_text else (None, None)
-    )
+    parsed = parse_spectrum(spectrum_text, key="--spectrum") if spectrum_text else None
+    family, level = parsed if parsed is not None else (None, None)
     loaded = load(vehicle)
     model = assemble(loaded.description)
     out = resolve_outputs(model, [output], key="--output")[0]
@@ -49,7 +77,7 @@ def report(
     route = SpectralRoute(model, [out], f)
     components = components_for(model)
     H = {c: route.response(c, v)[0] for c in components}
-    result = {
+    result: dict[str, Any] = {
         "vehicle": loaded.name,
         "output": output,
         "units": f"{out.unit} per m",
@@ -65,8 +93,9 @@ def report(
             for c, h in H.items()
         },
     }
-    arrays = {"f": f, "H": H, "unit": out.unit}
-    if family:
+    arrays: dict[str, Any] = {"f": f, "H": H, "unit": out.unit}
+    if parsed is not None:
+        family, level = parsed
         specs = [spectrum(family, level, c) for c in components]
         G = route.psd(family, level, v)[0]
         result["spectrum"] = {
@@ -81,7 +110,8 @@ def report(
     return result, arrays
 
 
-def _plots(result: dict, arrays: dict, directory: Path) -> list[str]:
+def _plots(result: dict[str, Any], arrays: dict[str, Any], directory: Path) -> list[str]:
+    """bode.png (and psd.png with a spectrum) into ``directory``; the paths written."""
     from railride.analysis import plots
 
     directory.mkdir(parents=True, exist_ok=True)

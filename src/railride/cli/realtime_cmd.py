@@ -176,10 +176,14 @@ def _motion_command(listen: str, status: str, actuators: str, key: str = "") -> 
         importlib.import_module(f"railride.cli.{COMMANDS['motion']}")
     except ModuleNotFoundError:  # the motion base's packages (numba) are not installed
         return None
-    found = [c for c in app.registered_commands if (c.name or c.callback.__name__) == "motion"]
+    found = [
+        c.callback
+        for c in app.registered_commands
+        if c.callback is not None and (c.name or c.callback.__name__) == "motion"
+    ]
     if not found:
         return None
-    params = inspect.signature(found[0].callback).parameters
+    params = inspect.signature(found[0]).parameters
     args = ["motion"]
     for name, value in (
         ("bind", listen),
