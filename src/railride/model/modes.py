@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +53,9 @@ class Mode:
     overdamped: bool = False
     roots: tuple[complex, ...] = ()
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: complex numbers as [real, imag] pairs, participation as
+        {"dof", "share"} records."""
         d = asdict(self)
         d["eigenvalue"] = [self.eigenvalue.real, self.eigenvalue.imag]
         d["roots"] = [[r.real, r.imag] for r in self.roots]
@@ -121,7 +124,7 @@ def modes(model: LinearModel) -> list[Mode]:
     return sorted(result, key=lambda m: m.frequency_hz)
 
 
-def _pair_real_roots(lam, shapes, mass) -> list[np.ndarray]:
+def _pair_real_roots(lam: np.ndarray, shapes: np.ndarray, mass: np.ndarray) -> list[np.ndarray]:
     """Real roots grouped by shape: the two most alike (mass-weighted |cos|) first, greedily."""
     real = [int(i) for i in np.flatnonzero(lam.imag == 0.0)]
     unit = {i: shapes[:, i] / np.sqrt(np.sum(mass * np.abs(shapes[:, i]) ** 2)) for i in real}
@@ -133,7 +136,8 @@ def _pair_real_roots(lam, shapes, mass) -> list[np.ndarray]:
         ),
         reverse=True,
     )
-    left, groups = set(real), []
+    left = set(real)
+    groups: list[np.ndarray] = []
     for distinct in (True, False):  # a repeated root (symmetric bogies) pairs with another
         for _, i, j in alike:  # value first, with its own double only if nothing else
             if (
@@ -147,7 +151,10 @@ def _pair_real_roots(lam, shapes, mass) -> list[np.ndarray]:
     return groups + [np.array([i]) for i in sorted(left)]
 
 
-def _mode(model, shape, mass, roots: tuple[complex, ...]) -> Mode:
+def _mode(
+    model: LinearModel, shape: np.ndarray, mass: np.ndarray, roots: tuple[complex, ...]
+) -> Mode:
+    """The mode of one shape and its roots (a complex pair's one, or one or two real roots)."""
     energy = np.abs(shape) ** 2 * mass
     share = energy / energy.sum()
     order = np.argsort(share)[::-1]
@@ -176,7 +183,8 @@ def _mode(model, shape, mass, roots: tuple[complex, ...]) -> Mode:
     )
 
 
-def _label(model: LinearModel, shape, share, order) -> str:
+def _label(model: LinearModel, shape: np.ndarray, share: np.ndarray, order: np.ndarray) -> str:
+    """A readable name from the coordinates that carry the energy (``order``: by share)."""
     first = order[0]
     word = model.dofs[first].split(".")[1]
     partners = [

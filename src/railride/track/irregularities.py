@@ -25,14 +25,17 @@ point constant. The record repeats with period P ≥ the requested length.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from pathlib import Path
+from typing import Protocol, runtime_checkable
 
 import numpy as np
+import numpy.typing as npt
 
 from railride.errors import InputError
-from railride.track.profile import DiscreteDefect
-from railride.track.spectra import COMPONENTS, spectrum
+from railride.track.profile import DiscreteDefect, Pair, RailProfile
+from railride.track.spectra import COMPONENTS, Spectrum, spectrum
 from railride.track.tables import numeric_columns, read_rows
 
 
@@ -82,13 +85,13 @@ class Dip(DiscreteDefect):
     left: bool = True
     right: bool = True
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.ramp > 0:
             raise InputError(f"must be > 0 m, got {self.ramp}", key="dip.ramp")
         if not self.flat >= 0:
             raise InputError(f"must be >= 0 m, got {self.flat}", key="dip.flat")
 
-    def _shape(self, s):
+    def _shape(self, s: npt.ArrayLike) -> Pair:
         x = np.asarray(s, dtype=float) - self.start
         r, f, d = self.ramp, self.flat, self.depth
         down = np.clip(x / r, 0.0, 1.0)
@@ -100,6 +103,7 @@ class Dip(DiscreteDefect):
 
     @property
     def shortest_wavelength(self) -> float:
+        """Twice the ramp (m): the half-cosine's wavelength."""
         return 2.0 * self.ramp
 
     @property
@@ -145,11 +149,11 @@ class Joint(DiscreteDefect):
     left: bool = True
     right: bool = True
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.half_length > 0:
             raise InputError(f"must be > 0 m, got {self.half_length}", key="joint.half_length")
 
-    def _shape(self, s):
+    def _shape(self, s: npt.ArrayLike) -> Pair:
         x = np.asarray(s, dtype=float) - self.position
         inside = np.abs(x) < self.half_length
         z = np.where(inside, -self.depth * (1.0 - np.abs(x) / self.half_length), 0.0)
@@ -158,6 +162,7 @@ class Joint(DiscreteDefect):
 
     @property
     def shortest_wavelength(self) -> float:
+        """The ramp length (m); the kink itself is broadband."""
         return self.half_length
 
     @property
@@ -167,14 +172,32 @@ class Joint(DiscreteDefect):
 
 
 class ProfileSum:
-    """The sum of several profiles (vertical, and lateral for those that have it)."""
+    """The sum of several profiles (vertical, and lateral for those that have it).
 
-    def __init__(self, *profiles):
+    Parameters
+    ----------
+    *profiles : RailProfile
+        One or more profiles; their ``vertical`` (m) add, and the ``lateral`` (m) of those
+        that are a `LateralProfile`.
+
+    Raises
+    ------
+    InputError
+        No profile given.
+
+    Examples
+    --------
+    >>> two = ProfileSum(Dip(0.01, 1.0), Joint(5.0, 0.002, 1.0))
+    >>> [round(float(z), 6) for z in two.vertical([1.0, 5.0])[0]], two.shortest_wavelength
+    ([-0.01, -0.002], 1.0)
+    """
+
+    def __init__(self, *profiles: RailProfile):
         if not profiles:
             raise InputError("a sum of profiles needs at least one profile", key="profiles")
         self.profiles = profiles
 
-    def _sum(self, method, s, members):
+    def _sum(self, method: str, s: npt.ArrayLike, members: Sequence[object]) -> Pair:
         s = np.asarray(s, dtype=float)
         left, right = np.zeros(s.shape), np.zeros(s.shape)
         for p in members:
@@ -183,22 +206,27 @@ class ProfileSum:
             right += b
         return left, right
 
-    def vertical(self, s):
+    def vertical(self, s: npt.ArrayLike) -> Pair:
+        """Rail heights (m) at ``s`` (m): (left, right), summed."""
         return self._sum("vertical", s, self.profiles)
 
-    def vertical_slope(self, s):
+    def vertical_slope(self, s: npt.ArrayLike) -> Pair:
+        """Rail slopes dz/ds (m/m) at ``s`` (m): (left, right), summed."""
         return self._sum("vertical_slope", s, self.profiles)
 
-    def lateral(self, s):
+    def lateral(self, s: npt.ArrayLike) -> Pair:
+        """Rail lateral positions (m, y left) at ``s`` (m): (left, right), summed."""
         return self._sum("lateral", s, [p for p in self.profiles if isinstance(p, LateralProfile)])
 
-    def lateral_slope(self, s):
+    def lateral_slope(self, s: npt.ArrayLike) -> Pair:
+        """Their slopes dy/ds (m/m) at ``s`` (m)."""
         return self._sum(
             "lateral_slope", s, [p for p in self.profiles if isinstance(p, LateralProfile)]
         )
 
     @property
     def shortest_wavelength(self) -> float:
+        """The shortest of the members' (m)."""
         return min(p.shortest_wavelength for p in self.profiles)
 
     @property
@@ -218,15 +246,18 @@ class _Table:
     coefficient). Uniform with ``period``: periodic, index arithmetic. Otherwise a sorted
     search; outside the samples the end value is held with zero slope."""
 
-    def __init__(self, s, values, slopes, period=None):
+    def __init__(
+        self, s: np.ndarray, values: np.ndarray, slopes: np.ndarray, period: float | None = None
+    ):
         self.s, self.v, self.period = s, values, period
         h = np.diff(s)
         z0, z1, d0, d1 = values[:-1], values[1:], slopes[:-1] * h, slopes[1:] * h
         self.c = (z0, d0, 3 * (z1 - z0) - 2 * d0 - d1, 2 * (z0 - z1) + d0 + d1)
         self.inv_h = 1.0 / h
-        self.dx = float(h[0]) if period else None
+        self.dx = float(h[0])  # the spacing, when uniform (``period``)
 
-    def _locate(self, s):
+    def _locate(self, s: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Interval index, t in it, and (not periodic) whether s lies inside the samples."""
         s = np.asarray(s, dtype=float)
         if self.period:
             q = (s - self.s[0]) / self.dx
@@ -236,15 +267,17 @@ class _Table:
         x = (s - self.s.take(i)) * self.inv_h.take(i)
         return i, np.clip(x, 0.0, 1.0), (x >= 0.0) & (x <= 1.0)
 
-    def value(self, s):
+    def value(self, s: npt.ArrayLike) -> np.ndarray:
+        """The signal at ``s``."""
         i, t, _ = self._locate(s)
         c0, c1, c2, c3 = (c.take(i) for c in self.c)
         return ((c3 * t + c2) * t + c1) * t + c0
 
-    def slope(self, s):
+    def slope(self, s: npt.ArrayLike) -> np.ndarray:
+        """Its slope at ``s``; zero outside the samples (not periodic)."""
         return self.value_and_slope(s)[1]
 
-    def value_and_slope(self, s):
+    def value_and_slope(self, s: npt.ArrayLike) -> Pair:
         """Value and slope at ``s`` from one search."""
         i, t, inside = self._locate(s)
         c0, c1, c2, c3 = (c.take(i) for c in self.c)
@@ -256,44 +289,48 @@ class _Table:
 class _TwoRail:
     """Rails built from the four components (vertical, alignment, cross_level, gauge)."""
 
-    tables: dict[str, Any]  # component name → its table (set by each subclass)
+    tables: dict[str, _Table]  # component name → its table (set by each subclass)
 
-    def _get(self, name, s, kind):
+    def _get(self, name: str, s: npt.ArrayLike, kind: str) -> np.ndarray:
         table = self.tables.get(name)
         if table is None:
             return np.zeros(np.shape(s))
         return table.value(s) if kind == "value" else table.slope(s)
 
-    def component(self, name: str, s):
+    def component(self, name: str, s: npt.ArrayLike) -> np.ndarray:
         """The named component (m) at ``s`` (m); zero if not synthesised or measured."""
         return self._get(name, s, "value")
 
-    def component_slope(self, name: str, s):
+    def component_slope(self, name: str, s: npt.ArrayLike) -> np.ndarray:
         """d(component)/ds (m/m) at ``s``."""
         return self._get(name, s, "slope")
 
-    def component_and_slope(self, name: str, s):
+    def component_and_slope(self, name: str, s: npt.ArrayLike) -> Pair:
         """The named component (m) and its slope (m/m) at ``s``, from one search."""
         table = self.tables.get(name)
         if table is None:
             return np.zeros(np.shape(s)), np.zeros(np.shape(s))
         return table.value_and_slope(s)
 
-    def _pair(self, mean, diff, s, kind, sign):
+    def _pair(self, mean: str, diff: str, s: npt.ArrayLike, kind: str, sign: float) -> Pair:
         a = self._get(mean, s, kind)
         b = 0.5 * sign * self._get(diff, s, kind)
         return a + b, a - b
 
-    def vertical(self, s):
+    def vertical(self, s: npt.ArrayLike) -> Pair:
+        """Rail heights (m) at ``s`` (m): z_v ∓ c/2, (left, right)."""
         return self._pair("vertical", "cross_level", s, "value", -1.0)
 
-    def vertical_slope(self, s):
+    def vertical_slope(self, s: npt.ArrayLike) -> Pair:
+        """Their slopes dz/ds (m/m)."""
         return self._pair("vertical", "cross_level", s, "slope", -1.0)
 
-    def lateral(self, s):
+    def lateral(self, s: npt.ArrayLike) -> Pair:
+        """Rail lateral positions (m, y left) at ``s`` (m): y_a ± g/2, (left, right)."""
         return self._pair("alignment", "gauge", s, "value", 1.0)
 
-    def lateral_slope(self, s):
+    def lateral_slope(self, s: npt.ArrayLike) -> Pair:
+        """Their slopes dy/ds (m/m)."""
         return self._pair("alignment", "gauge", s, "slope", 1.0)
 
 
@@ -302,17 +339,26 @@ class RandomIrregularity(_TwoRail):
     and level; build with :func:`synthesise`. ``spectra``, ``band`` (λ_min, λ_max in m),
     ``seed``, ``period`` (m) and ``dx`` (m, the sampling step) describe it."""
 
-    def __init__(self, tables, spectra, band, seed, period, dx):
+    def __init__(
+        self,
+        tables: dict[str, _Table],
+        spectra: dict[str, Spectrum],
+        band: tuple[float, float],
+        seed: int,
+        period: float,
+        dx: float,
+    ):
         self.tables, self.spectra, self.band = tables, spectra, band
         self.seed, self.period, self.dx = seed, period, dx
 
     @property
     def shortest_wavelength(self) -> float:
+        """λ_min of the band (m)."""
         return self.band[0]
 
     extent = None  # random irregularities do not end
 
-    def samples(self, name: str):
+    def samples(self, name: str) -> Pair:
         """(s, values) of a component on its synthesis grid, one period (for PSD estimates)."""
         table = self.tables[name]
         return table.s[:-1], table.v[:-1]
@@ -320,13 +366,13 @@ class RandomIrregularity(_TwoRail):
 
 def synthesise(
     family: str,
-    level,
+    level: int | str,
     length: float,
     *,
     wavelength_min: float | None = None,
     wavelength_max: float | None = None,
     seed: int = 0,
-    components=COMPONENTS,
+    components: Sequence[str] = COMPONENTS,
     start: float = 0.0,
     points_per_wavelength: int = 8,
 ) -> RandomIrregularity:
@@ -365,7 +411,7 @@ def synthesise(
     streams = dict(
         zip(COMPONENTS, np.random.SeedSequence(seed).spawn(len(COMPONENTS)), strict=True)
     )
-    tables = {}
+    tables: dict[str, _Table] = {}
     for name, spec in specs.items():
         phase = np.random.default_rng(streams[name]).uniform(0.0, 2.0 * np.pi, omega.size)
         amp = np.zeros(omega.size)
@@ -382,7 +428,7 @@ class MeasuredProfile(_TwoRail):
 
     extent = None  # held at the end values beyond the samples
 
-    def __init__(self, tables, spacing, source=None):
+    def __init__(self, tables: dict[str, _Table], spacing: float, source: str | None = None):
         self.tables, self.source, self._spacing = tables, source, spacing
 
     @property
@@ -391,7 +437,7 @@ class MeasuredProfile(_TwoRail):
         return 2.0 * self._spacing
 
     @classmethod
-    def from_csv(cls, path) -> MeasuredProfile:
+    def from_csv(cls, path: str | Path) -> MeasuredProfile:
         """Read a CSV with a position column ``s_m`` or ``km`` and irregularities in mm:
         per rail (``z_left_mm``, ``z_right_mm``, ``y_left_mm``, ``y_right_mm``) or as
         components (``vertical_mm``, ``cross_level_mm``, ``alignment_mm``, ``gauge_mm``).
@@ -413,7 +459,7 @@ class MeasuredProfile(_TwoRail):
             raise InputError(
                 "positions must increase", source=str(path), key=f"row {bad}.{pos_key}"
             )
-        comps: dict[str, Any] = {}
+        comps: dict[str, np.ndarray] = {}
         for pair, (a, b) in {
             ("vertical", "cross_level"): ("z_left_mm", "z_right_mm"),
             ("alignment", "gauge"): ("y_left_mm", "y_right_mm"),

@@ -40,9 +40,12 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from importlib import resources
 from itertools import pairwise
 from pathlib import Path
+from typing import Any
 
 from railride.errors import InputError
 from railride.limits import bound
@@ -94,25 +97,37 @@ _POST_TOL_KM = 1e-9
 # not a design value; what it catches is a radius given in km or a typo like 1e-9]
 MIN_RADIUS_M = 10.0
 
+Row = Mapping[str, Any]  # one TOML table or CSV row of the file
+
 
 class _Reader:
     """Typed access to one table of the file, with errors naming source, element and key."""
 
-    def __init__(self, source, where, table, allowed):
+    def __init__(self, source: str | None, where: str, table: Row, allowed: set[str]):
         self.source, self.where, self.t = source, where, table
         unknown = sorted(set(table) - allowed)
         if unknown:
             raise self.error(f"unknown key; expected one of {sorted(allowed)}", unknown[0])
 
-    def error(self, message, key):
+    def error(self, message: str, key: str) -> InputError:
+        """An InputError naming the source and ``where.key``."""
         return InputError(
             message, source=self.source, key=f"{self.where}.{key}" if self.where else key
         )
 
-    def has(self, key):
+    def has(self, key: str) -> bool:
+        """Whether ``key`` is given (an empty CSV cell is not)."""
         return key in self.t and self.t[key] != ""
 
-    def num(self, key, default=None, *, positive=False, allow_inf=False):
+    def num(
+        self,
+        key: str,
+        default: float | None = None,
+        *,
+        positive: bool = False,
+        allow_inf: bool = False,
+    ) -> float:
+        """``key`` as a number (``default`` if absent; required without one)."""
         if not self.has(key):
             if default is None:
                 raise self.error("missing; expected a number", key)
@@ -134,7 +149,10 @@ class _Reader:
             )
         return value
 
-    def text(self, key, default=None, choices=None):
+    def text(
+        self, key: str, default: str | None = None, choices: Sequence[str] | None = None
+    ) -> str:
+        """``key`` as text, one of ``choices`` if given (``default`` if absent)."""
         if not self.has(key):
             if default is None:
                 raise self.error(
@@ -157,7 +175,33 @@ def shipped_lines() -> list[str]:
 
 
 def resolve_line(name_or_path: str) -> Line:
-    """A shipped line by name, or a line file (TOML, or railML ``.xml``/``.railml``)."""
+    """A shipped line by name, or a line file.
+
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped line's name (`shipped_lines`), or a path to a native TOML line file or a
+        railML file (``.xml``, ``.railml``, ``.railmlx``).
+
+    Returns
+    -------
+    Line
+        The line, SI inside (m, 1/m, m/m, m/s).
+
+    Raises
+    ------
+    InputError
+        No such file or shipped line, or a file `read_line` or
+        `railride.track.railml.read_railml` refuses.
+
+    Examples
+    --------
+    The shipped Jungang line, km 206.3 to 216.9 (seed 000, Table 4):
+
+    >>> line = resolve_line("jungang")
+    >>> line.start_km, line.length
+    (206.3, 10600.0)
+    """
     path = Path(name_or_path)
     if not path.exists() and name_or_path in shipped_lines():
         path = Path(
@@ -174,8 +218,25 @@ def resolve_line(name_or_path: str) -> Line:
     return read_line(path)
 
 
-def read_line(path) -> Line:
-    """Read and validate a native TOML line file."""
+def read_line(path: str | Path) -> Line:
+    """Read and validate a native TOML line file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (format ``railride-line/1``, module docstring); CSV tables it names are
+        read relative to it.
+
+    Returns
+    -------
+    Line
+        The line, SI inside.
+
+    Raises
+    ------
+    InputError
+        The file cannot be read, is not UTF-8 or TOML, or `line_from_dict` refuses it.
+    """
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -190,8 +251,43 @@ def read_line(path) -> Line:
     return line_from_dict(data, source=str(path), base=path.parent)
 
 
-def line_from_dict(data: dict, source: str | None = None, base: Path | None = None) -> Line:
-    """Build a Line from the parsed TOML tables (see the module doc for the keys)."""
+def line_from_dict(
+    data: dict[str, Any], source: str | None = None, base: Path | None = None
+) -> Line:
+    """Build a Line from the parsed TOML tables.
+
+    Parameters
+    ----------
+    data : dict
+        The tables (module docstring: ``line``, ``element`` or ``curve``, ``gradient``,
+        ``speed``, ``tables``), in the field's units (km, m, mm, ‰, km/h).
+    source : str, optional
+        What errors name.
+    base : Path, optional
+        Folder the CSV tables are read from (default: the working folder).
+
+    Returns
+    -------
+    Line
+        The line, SI inside.
+
+    Raises
+    ------
+    InputError
+        An unknown or missing key, a value out of range, posts out of order, overlapping
+        or gapped elements, both or neither of elements and curves, a line too long.
+
+    Examples
+    --------
+    A straight, then a clothoid into a 500 m right-hand curve (its start from the
+    straight): the curvature halfway along is half of −1/500 m.
+
+    >>> line = line_from_dict({"element": [{"type": "straight", "length_m": 100.0},
+    ...     {"type": "clothoid", "length_m": 50.0, "radius_end_m": 500.0,
+    ...      "direction": "right"}]})
+    >>> line.length, round(float(line.evaluate([125.0]).curvature[0]), 12)
+    (150.0, -0.001)
+    """
     top = _Reader(source, "", data, {"format", "line", "tables", *_TABLES})
     if top.text("format", FORMAT) != FORMAT:
         raise top.error(f"expected {FORMAT!r}", "format")
@@ -249,13 +345,14 @@ def check_extent(elements: list[Element], source: str | None) -> None:
     )
 
 
-def _rows(source, table, rows, allowed):
+def _rows(source: str | None, table: str, rows: list[Row], allowed: set[str]) -> list[_Reader]:
     return [_Reader(source, f"{table}[{n}]", row, allowed) for n, row in enumerate(rows, start=1)]
 
 
-def _elements(source, rows, start_km) -> list[Element]:
+def _elements(source: str | None, rows: list[Row], start_km: float) -> list[Element]:
     """Elements form: position each element, then fill transition ends from neighbours."""
-    specs, km = [], start_km
+    specs: list[tuple[_Reader, str, float]] = []
+    km = start_km
     for n, row in enumerate(rows, start=1):
         label = f"element {row['id']}" if row.get("id", "") != "" else f"element[{n}]"
         kind = str(row.get("type", ""))
@@ -292,9 +389,12 @@ def _elements(source, rows, start_km) -> list[Element]:
     return _resolve(specs)
 
 
-def _end(r, radius_key, direction_key, cant_key):
+def _end(
+    r: _Reader, radius_key: str, direction_key: str, cant_key: str
+) -> tuple[float | None, float | None]:
     """(κ, D) of one end of an element, or None for values not given."""
-    k = d = None
+    k: float | None = None
+    d: float | None = None
     if r.has(radius_key):
         radius = r.num(radius_key, positive=True, allow_inf=True)
         sign = (
@@ -308,44 +408,73 @@ def _end(r, radius_key, direction_key, cant_key):
     return k, d
 
 
-def _resolve(specs) -> list[Element]:
-    ends = []
-    for r, kind, _length in specs:
+@dataclass(frozen=True)
+class _Transition:
+    """A transition as given: (κ, D) at each end, None where the neighbours supply it."""
+
+    r: _Reader
+    kind: str
+    length: float
+    k0: float | None
+    d0: float | None
+    k1: float | None
+    d1: float | None
+
+
+def _resolve(specs: list[tuple[_Reader, str, float]]) -> list[Element]:
+    """The elements, transitions' missing ends from their neighbours: the one before as
+    resolved, the one after as given."""
+    given: list[Element | _Transition] = []
+    for r, kind, length in specs:
         if kind == "straight":
-            ends.append(((0.0, 0.0), (0.0, 0.0)))
+            given.append(Element(kind, length, name=r.where))
         elif kind == "arc":
             sign = direction_sign(
                 r.text("direction", choices=("left", "right")), r.where, "direction"
             )
             k = sign / r.num("radius_m", positive=True)
             d = sign * r.num("cant_mm", 0.0) / 1e3
-            ends.append(((k, d), (k, d)))
+            given.append(Element(kind, length, k, k, d, d, name=r.where))
         else:
             single = "direction" if r.has("direction") else None
             k0, d0 = _end(r, "radius_start_m", single or "direction_start", "cant_start_mm")
             k1, d1 = _end(r, "radius_end_m", single or "direction_end", "cant_end_mm")
-            ends.append(([k0, d0], [k1, d1]))
-    elements = []
-    for n, (r, kind, length) in enumerate(specs):
-        (k0, d0), (k1, d1) = ends[n]
-        if kind in TRANSITIONS:
-            prev = ends[n - 1][1] if n > 0 else (0.0, 0.0)
-            nxt = ends[n + 1][0] if n + 1 < len(ends) else (0.0, 0.0)
-            k0 = prev[0] if k0 is None else k0
-            k1 = nxt[0] if k1 is None else k1
-            if None in (k0, k1):
-                raise r.error(
-                    "two transitions in a row need explicit radius_start_m/radius_end_m",
-                    "radius_start_m",
-                )
-            d0 = _signed_cant(r, d0, prev[1], k0, k1)
-            d1 = _signed_cant(r, d1, nxt[1], k1, k0)
-            ends[n] = ((k0, d0), (k1, d1))
-        elements.append(Element(kind, length, k0, k1, d0, d1, name=r.where))
+            given.append(_Transition(r, kind, length, k0, d0, k1, d1))
+    elements: list[Element] = []
+    for n, item in enumerate(given):
+        if isinstance(item, Element):
+            elements.append(item)
+            continue
+        before = elements[-1] if elements else None
+        prev = (before.curvature_end, before.cant_end) if before else (0.0, 0.0)
+        after = given[n + 1] if n + 1 < len(given) else None
+        nxt: tuple[float | None, float | None] = (
+            (after.curvature_start, after.cant_start)
+            if isinstance(after, Element)
+            else (after.k0, after.d0)
+            if after is not None
+            else (0.0, 0.0)
+        )
+        k0 = prev[0] if item.k0 is None else item.k0
+        k1 = nxt[0] if item.k1 is None else item.k1
+        if k1 is None:
+            raise item.r.error(
+                "two transitions in a row need explicit radius_start_m/radius_end_m",
+                "radius_start_m",
+            )
+        d0 = _signed_cant(item.r, item.d0, prev[1], k0, k1)
+        d1 = _signed_cant(item.r, item.d1, nxt[1], k1, k0)
+        elements.append(Element(item.kind, item.length, k0, k1, d0, d1, name=item.r.where))
     return elements
 
 
-def _signed_cant(r, given_mm_as_m, neighbour, k_here, k_other):
+def _signed_cant(
+    r: _Reader,
+    given_mm_as_m: float | None,
+    neighbour: float | None,
+    k_here: float,
+    k_other: float,
+) -> float:
     """A transition end's cant: from the neighbour if not given, else signed by the direction
     at this end (or at the other end where this end is straight)."""
     if given_mm_as_m is None:
@@ -358,10 +487,13 @@ def _signed_cant(r, given_mm_as_m, neighbour, k_here, k_other):
     return sign * given_mm_as_m
 
 
-def _curves(source, rows, start_km, head, spacing) -> list[Element]:
+def _curves(
+    source: str | None, rows: list[Row], start_km: float, head: _Reader, spacing: float
+) -> list[Element]:
     """Curves form: straight – transition – arc – transition – straight … from the posts."""
     shape = head.text("transition", "clothoid", choices=TRANSITIONS)
-    elements, km = [], start_km
+    elements: list[Element] = []
+    km = start_km
     for n, row in enumerate(rows, start=1):
         label = f"curve {row['id']}" if row.get("id", "") != "" else f"curve[{n}]"
         r = _Reader(source, label, row, _CURVE_KEYS)
@@ -406,11 +538,29 @@ def _curves(source, rows, start_km, head, spacing) -> list[Element]:
 
 
 def _fmt(x: float) -> str:
+    """A number as TOML writes it (inf for infinity)."""
     return "inf" if math.isinf(x) else repr(float(x))
 
 
 def dump_line(line: Line) -> str:
-    """The line as native TOML (elements form, explicit values, lengths in m)."""
+    """The line as native TOML (elements form, explicit values, lengths in m).
+
+    Parameters
+    ----------
+    line : Line
+        The line to write.
+
+    Returns
+    -------
+    str
+        The file's text; `line_from_dict` of its TOML gives the same line back.
+
+    Examples
+    --------
+    >>> line = line_from_dict({"element": [{"type": "straight", "length_m": 100.0}]})
+    >>> line_from_dict(tomllib.loads(dump_line(line))).length
+    100.0
+    """
     out = [
         f'format = "{FORMAT}"',
         "",
@@ -453,6 +603,14 @@ def dump_line(line: Line) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_line(line: Line, path) -> None:
-    """Write ``line`` to ``path`` as native TOML."""
+def write_line(line: Line, path: str | Path) -> None:
+    """Write ``line`` to ``path`` as native TOML (`dump_line`).
+
+    Parameters
+    ----------
+    line : Line
+        The line to write.
+    path : str or Path
+        The file written (UTF-8).
+    """
     Path(path).write_text(dump_line(line), encoding="utf-8")
