@@ -108,7 +108,7 @@ def test_bump_reaches_each_wheelset_at_the_delay_of_eq_14(seed):
     lb, ld, v = g.bogie_half_spacing, g.wheelbase_half, 30.0
     expected = [0.0, 2 * ld / v, 2 * lb / v, (2 * lb + 2 * ld) / v]
     per_wheelset = {
-        c.name.rsplit("_", 1)[0]: d for c, d in zip(model.inputs, delays(model, v), strict=False)
+        c.name.rsplit("_", 1)[0]: d for c, d in zip(model.inputs, delays(model, v), strict=True)
     }
     assert [per_wheelset[f"rail_{j}"] for j in (1, 2, 3, 4)] == pytest.approx(expected, abs=1e-12)
     # and the input records start rising at those times (eq. 13)
@@ -117,7 +117,8 @@ def test_bump_reaches_each_wheelset_at_the_delay_of_eq_14(seed):
     u = rail_inputs(model, system, CosineBump(0.03, 1.0), [lead_motion(v, t)])[0]
     # records stop once every wheel has passed the bump
     assert u.shape[-1] == int(np.ceil(((2 * lb + 2 * ld) + 1.0) / v / 1e-4)) + 1
-    for row, channel in zip(u, model.inputs, strict=False):
+    for channel in model.inputs:  # each rail's height record w (the slopes ẇ follow them)
+        row = u[system.inputs.index(f"w:{channel.name}")]
         first = t[np.flatnonzero(row > 0)[0]]
         assert first == pytest.approx(per_wheelset[channel.name.rsplit("_", 1)[0]], abs=1.01e-4)
     s = wheel_positions(model, np.array([v * 1.0]))

@@ -64,7 +64,7 @@ def test_two_dofs_with_stiffness_proportional_damping():
     assert zetas[0] < 1 < zetas[1]  # the case this test is for
     found = modes(_model(("z", "pitch"), springs, m, i_y))
     assert len(found) == 2
-    for mode, w, z in zip(found, omega, zetas, strict=False):
+    for mode, w, z in zip(found, omega, zetas, strict=True):
         assert mode.frequency_hz == pytest.approx(w / (2 * math.pi), rel=1e-9)
         assert mode.damping_ratio == pytest.approx(z, rel=1e-9)
     assert [mode.overdamped for mode in found] == [False, True]

@@ -62,7 +62,7 @@ def test_track_table_is_the_line_at_grid_points(car):
         ]
     )
     row = np.zeros(8)
-    for s_k, want in zip(s, expected, strict=False):
+    for s_k, want in zip(s, expected, strict=True):
         _row(car.track, s_k, row)
         np.testing.assert_array_equal(row, want)
 
@@ -91,7 +91,7 @@ def test_rail_table_is_the_irregularity_at_grid_points(car):
         ]
     )
     row = np.zeros(7)
-    for s_k, want in zip(s, expected, strict=False):
+    for s_k, want in zip(s, expected, strict=True):
         _row(car.rails, s_k, row)
         np.testing.assert_allclose(row[:6], want, rtol=1e-12, atol=1e-15)
 
@@ -169,6 +169,7 @@ class ReferenceCar:
         self._inputs()
         self.x = self.sim.state(self.u)
         self.y = self.sim.step(self.u)
+        # strict=False: a car without bolster servos takes (and ignores) the two commands
         for servo, command, row in zip(self.servos, commands, car.torque_rows, strict=False):
             servo.step(command, [self.y[row]])
         target = 0.0 if stopped else self.target

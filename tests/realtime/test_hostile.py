@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import random
 import struct
+from itertools import islice
 
 import pytest
 
@@ -204,7 +205,7 @@ def test_fuzz_dynamics_server_stays_within_limits(car):
     node.config.timeout = math.inf  # a forged command never times out: the worst case
     datagrams = _hostile(rng, tcu.session)
     for _ in range(FUZZ // 100):
-        for _, data in zip(range(100), datagrams, strict=False):
+        for data in islice(datagrams, 100):
             attacker.send_raw(data, [node.link.address])
         node.tick()
         assert 0.0 <= car.target <= LINE_SPEED + 1e-9
@@ -294,11 +295,11 @@ def test_tcu_recovers_from_one_extreme_sensor_packet():
             m = TcuSensor(s=m.s, speed=m.speed, bogie_ay=100.0, body_ay=100.0, body_roll=0.5)
         b.append(hit.command(m, k, 0).angle[0])
     assert max(map(abs, b)) <= MAX_TILT
-    assert max(abs(x - y) for x, y in zip(a[300:], b[300:], strict=False)) > 1e-3  # it did act
+    assert max(abs(x - y) for x, y in zip(a[300:], b[300:], strict=True)) > 1e-3  # it did act
     # the precedence strategy's 0.5 Hz critically damped filter (ttx.toml) forgets an
     # impulse as (1 + ωt)·e^(−ωt), ω = π rad/s: 7e-7 of it at ωt = 17 (5.4 s later)
-    peak = max(abs(x - y) for x, y in zip(a, b, strict=False))
-    assert max(abs(x - y) for x, y in zip(a[2990:], b[2990:], strict=False)) < 1e-4 * peak
+    peak = max(abs(x - y) for x, y in zip(a, b, strict=True))
+    assert max(abs(x - y) for x, y in zip(a[2990:], b[2990:], strict=True)) < 1e-4 * peak
 
 
 def test_tcu_preview_with_zero_spacing_is_refused():
@@ -315,7 +316,7 @@ def test_fuzz_tcu_commands_stay_within_the_end_stop():
     datagrams = _hostile(rng, 5)
     answered = 0
     for _ in range(FUZZ // 100):
-        for _, data in zip(range(100), datagrams, strict=False):
+        for data in islice(datagrams, 100):
             attacker.send_raw(data, [link.address])
         answered += serve(tcu, link, [sim.address]) is not None
         for packet in sim.poll():

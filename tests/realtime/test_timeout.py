@@ -4,6 +4,7 @@ event is reported (in-process dynamics node, stepped without pacing)."""
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import pytest
 
@@ -49,9 +50,7 @@ def test_tilt_returns_to_centre_rate_limited(car):
         references.append(car.servo[2, 0])  # the rate-limited reference
         states += [p.message for p in view.poll() if p.header.type is MsgType.VEHICLE_STATE]
     step = car.spec.max_rate * car.dt
-    assert max(abs(b - a) for a, b in zip(references, references[1:], strict=False)) <= step * (
-        1 + 1e-9
-    )
+    assert max(abs(b - a) for a, b in pairwise(references)) <= step * (1 + 1e-9)
     assert node.events == 1 and node.timed_out
     assert any("returning to centre" in line for line in log)
     peak = max(references)

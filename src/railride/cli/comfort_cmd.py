@@ -209,7 +209,7 @@ def comfort(
     n_mv = report["n_mv"]
     if "values" in n_mv:
         values = ", ".join(
-            f"{v:.3g} ({r})" for v, r in zip(n_mv["values"], n_mv["rating"], strict=False)
+            f"{v:.3g} ({r})" for v, r in zip(n_mv["values"], n_mv["rating"], strict=True)
         )
         out.print(f"N_MV ({n_mv['zone']}): {values}")
     else:

@@ -184,7 +184,7 @@ def contact(
         "roll_mrad": (table.roll * 1e3).tolist(),
         "flange_contact_onset_mm": _num(onset * 1e3),
         "equivalent_conicity": {
-            str(a): _num(c) for a, c in zip(AMPLITUDES_MM, conicity, strict=False)
+            str(a): _num(c) for a, c in zip(AMPLITUDES_MM, conicity, strict=True)
         },
         "contact_point_jumps_mm": (table.jumps() * 1e3).tolist(),
         "contact_lead_left_mm": (table.lead_left * 1e3).tolist(),
@@ -229,7 +229,7 @@ def contact(
         "Equivalent conicity (EN 15302): "
         + ", ".join(
             f"{a} mm {c:.3f}" if math.isfinite(c) else f"{a} mm –"
-            for a, c in zip(AMPLITUDES_MM, conicity, strict=False)
+            for a, c in zip(AMPLITUDES_MM, conicity, strict=True)
         )
     )
     console.print(

@@ -88,6 +88,7 @@ def _plots(line, irr, directory: Path):
         from scipy.signal import welch
 
         fig, axes = plt.subplots(2, 2, figsize=(10, 8))
+        # strict=False: four panels, one per synthesised component (fewer leave panels empty)
         for ax, (name, spec) in zip(axes.ravel(), irr.spectra.items(), strict=False):
             _, z = irr.samples(name)
             f, p = welch(z, fs=1.0 / irr.dx, nperseg=min(len(z), 1 << 14))

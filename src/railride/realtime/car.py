@@ -360,6 +360,7 @@ class RealtimeCar:
         if self.vertical is not None:  # at this instant's s and v, before the car moves on
             self.vertical.step(self.state)
         _step(*self._step_args, bool(stopped), bool(follow_line))
+        # strict=False: a car without bolster servos takes (and ignores) the two commands
         for (state, hits, torque), command in zip(self._servos, commands, strict=False):
             servo_step(self._servo_params, state, hits, float(command), torque)
 

@@ -365,7 +365,7 @@ def run(
     for strategy in strategies if tilting else ["passive"]:
         progress(f"tilt loop: {strategy}")
         if not tilting:
-            runs.append(Run("passive", dict(zip(names, y0, strict=False)), np.zeros(n_t), {}))
+            runs.append(Run("passive", dict(zip(names, y0, strict=True)), np.zeros(n_t), {}))
             continue
         runs.append(
             _tilt_run(
@@ -400,7 +400,7 @@ def run(
         runs,
         tilting,
         scenario.tilt.compensation,
-        dict(zip(names, y0, strict=False)) if tilting else None,
+        dict(zip(names, y0, strict=True)) if tilting else None,
     )
 
 
@@ -497,6 +497,6 @@ def _tilt_run(
     if loop is not None:
         margins.update(sensitivity_peak(*loop))
     commands, y_cmd = system_ctl.run_superposed(dm, np.array(exo), rows, commanded)
-    out = dict(zip(names, y0 + y_cmd, strict=False))
+    out = dict(zip(names, y0 + y_cmd, strict=True))
     out["bolster_1"] = commands[0]
     return Run(strategy, out, commands[0], system_ctl.servo.hits, margins, loop)
