@@ -7,6 +7,8 @@ import pytest
 
 from railride.constants import G
 from railride.multibody.analysis.curving import steady_curving
+from railride.multibody.dynamics import kernel
+from railride.multibody.vehicle.full import load
 
 MASS = 32000 + 2 * 2615 + 4 * 1813  # kg, Manchester V1
 MOMENT_ARM = 32000 * 1.8 + 2 * 2615 * 0.6 + 4 * 1813 * 0.46  # kg·m: Σ m h above rail
@@ -49,3 +51,33 @@ def test_straight_track_leaves_only_the_gauge_spreading_of_the_cone(manchester):
     spread = r.q0 * np.tan(manchester.guidance.angle_left[manchester.guidance.y.size // 2])
     assert r.y == pytest.approx(np.full((4, 2), spread), rel=1e-6)
     assert np.abs(r.sum_y).max() < 1e-3 and np.abs(r.q - r.q0).max() < 1e-3
+
+
+@pytest.fixture(scope="module")
+def ttx():
+    return load("ttx")
+
+
+@pytest.mark.slow
+def test_ttx_at_400_m_settles_at_the_rate_of_its_lower_sway(ttx):
+    # issue 19: "NOT STEADY after 30 s" was a slow transient, not a limit cycle: the least-
+    # damped mode about the curving state is the car body's lower sway (0.47 Hz, ζ 0.047),
+    # and the car body's deviation from its end state decays at exactly that mode's rate
+    r = steady_curving(ttx, 400.0, 0.090, 115 / 3.6)
+    assert r.steady and 30.0 < r.settled_after <= 60.0
+    mode = r.slowest_mode()
+    assert mode["dominant_coordinate"] == "car_body.y"
+    assert 0.3 < mode["frequency_hz"] < 0.7 and 0.0 < mode["damping_ratio"] < 0.08
+    args = ttx.args(115 / 3.6, 0.0, 1 / 400.0, float(np.arcsin(0.090 / 1.5)))
+    out = kernel.rk4(np.zeros(ttx.nstate), 1e-3, 60_000, 10, *args)
+    d = out[:, ttx.index("car_body.y")] - out[-1, ttx.index("car_body.y")]
+    t = np.arange(d.size) * 0.01
+    peaks = [
+        k
+        for k in range(1, d.size - 1)
+        if 15 < t[k] < 45 and abs(d[k]) >= max(abs(d[k - 1]), abs(d[k + 1]))
+    ]
+    rate, _ = np.polyfit(t[peaks], np.log(np.abs(d[peaks])), 1)
+    assert -rate == pytest.approx(mode["decay_rate_per_s"], rel=0.02)
+    # successive extrema of |d| half a period apart: the mode's frequency
+    assert 0.5 / np.diff(t[peaks]).mean() == pytest.approx(mode["frequency_hz"], rel=0.02)

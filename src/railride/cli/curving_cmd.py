@@ -43,6 +43,8 @@ def curving(
         "speed_kmh": speed,
         "non_compensated_m_s2": r.non_compensated,
         "steady": r.steady,
+        "settled_after_s": r.settled_after,
+        "slowest_mode": r.slowest_mode(),
         "wheelsets": [
             {
                 "name": name,
@@ -90,7 +92,19 @@ def curving(
         )
     console = Output()
     console.print(table)
+    mode = r.slowest_mode()
     console.print(
         f"non-compensated {r.non_compensated:.3f} m/s²; Prud'homme limit {r.prudhomme / 1e3:.1f} kN"
-        + ("" if r.steady else "; NOT STEADY (the vehicle hunts or has not settled)")
+    )
+    console.print(
+        (f"steady after {r.settled_after:g} s" if r.steady else "NOT STEADY")
+        + f"; least-damped mode about this state: {mode['frequency_hz']:.2f} Hz,"
+        f" ζ {mode['damping_ratio']:.3f} ({mode['dominant_coordinate']})"
+        + (
+            ""
+            if r.steady
+            else " — the vehicle hunts in the curve"
+            if r.slowest.real >= 0
+            else " — still settling: that mode decays too slowly"
+        )
     )

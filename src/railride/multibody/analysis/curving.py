@@ -8,6 +8,13 @@ limit 10 kN + P/3 (P the static axle load) and the angle of attack (wheelset yaw
 local track tangent, rad). Q carries the load transfer of the suspension's roll moment (in
 the dynamics) and, quasi-statically here, that of the contact's lateral force at rail level
 r0·ΣF/(2e0), which the dynamics leave out.
+
+Settling: the run goes on in CHUNK s pieces until the wheelsets hold still (STEADY over the
+last WINDOW s) or MAX_SETTLE s have passed. How long that takes is set by the least-damped
+mode of the linearisation about the curving state (``slowest``): for the TTX car at
+R 400 m it is the car body's lower sway, 0.47 Hz with ζ ≈ 0.05 (its one lateral damper per
+bogie sits near the roll centre), whose transient needs about 40 s to fall below 10 µm at
+the wheelsets; a positive real part there would mean the vehicle hunts in the curve.
 """
 
 from __future__ import annotations
@@ -21,8 +28,10 @@ from railride.multibody.dynamics import kernel
 from railride.multibody.dynamics.system import Dynamics
 from railride.track.geometry import RAIL_SPACING
 
-SETTLE = 30.0  # s of running before the forces are read (car body sway ζ ≈ 0.12 at 0.6 Hz)
-STEADY = 1e-5  # m: largest wheelset lateral change over the last second that counts as steady
+CHUNK = 10.0  # s of running between the checks of steadiness
+MAX_SETTLE = 150.0  # s: the longest run (a mode of ζ 0.02 at 0.5 Hz falls 1e4 × in it)
+WINDOW = 2.0  # s: the steadiness window (a whole cycle of modes above 0.5 Hz)
+STEADY = 1e-5  # m: largest wheelset lateral change over the window that counts as steady
 
 
 @dataclass(frozen=True)
@@ -42,6 +51,19 @@ class Curving:
     steady: bool
     total_lateral: float  # N: the rails' lateral force on the vehicle, towards the centre
     non_compensated: float  # m/s², V²/R − g sin θ (small angles)
+    settled_after: float  # s of running before the forces were read
+    slowest: complex  # 1/s: least-damped eigenvalue of the linearisation about the end state
+    slowest_dof: str  # the coordinate that dominates that mode
+
+    def slowest_mode(self) -> dict:
+        """The least-damped mode as frequency (Hz), damping ratio, decay rate (1/s), dof."""
+        lam = self.slowest
+        return {
+            "frequency_hz": abs(lam.imag) / (2 * np.pi),
+            "damping_ratio": -lam.real / abs(lam),
+            "decay_rate_per_s": -lam.real,
+            "dominant_coordinate": self.slowest_dof,
+        }
 
     def y_over_q(self) -> np.ndarray:
         return self.y / self.q
@@ -56,11 +78,15 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
     kappa = 1.0 / radius
     theta = float(np.arcsin(cant / RAIL_SPACING))
     args = dynamics.args(speed, 0.0, kappa, theta)
-    dt = 1e-3
-    out = kernel.rk4(np.zeros(dynamics.nstate), dt, int(SETTLE / dt), 10, *args)
-    x = out[-1]
+    dt, every = 1e-3, 10
     ys = [dynamics.index(f"{w}.y") for w in dynamics.wheelsets]
-    steady = bool(np.abs(out[-100:, ys] - x[ys]).max() < STEADY)
+    x, elapsed, steady = np.zeros(dynamics.nstate), 0.0, False
+    while not steady and elapsed < MAX_SETTLE:
+        out = kernel.rk4(x, dt, int(round(CHUNK / dt)), every, *args)
+        x, elapsed = out[-1], elapsed + CHUNK
+        last = out[-int(round(WINDOW / (dt * every))) - 1 :, ys]
+        steady = bool(np.abs(last - x[ys]).max() < STEADY)
+    slowest, dof = _slowest(dynamics, x, speed, kappa, theta)
     forces = dynamics.wheel_forces(x, speed, kappa, theta)
     left, right, QL, QR = forces.T
     g = dynamics.guidance
@@ -84,4 +110,18 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
         steady=steady,
         total_lateral=float(np.sum(left + right)),
         non_compensated=speed**2 * kappa - G * theta,
+        settled_after=elapsed,
+        slowest=slowest,
+        slowest_dof=dof,
     )
+
+
+def _slowest(dynamics: Dynamics, x, speed: float, kappa: float, theta: float):
+    """The least-damped eigenvalue (positive imaginary part for a pair) of the linearisation
+    about state x in the curve, and the coordinate with the largest share of its mode."""
+    values, vectors = np.linalg.eig(dynamics.jacobian(speed, x, kappa, theta))
+    values = np.where(values.imag < 0, -np.inf, values.real) + 1j * values.imag
+    k = int(np.argmax(values.real))
+    lam = complex(values[k])
+    mode = np.abs(vectors[: dynamics.ndof, k])
+    return lam, dynamics.dofs[int(np.argmax(mode))]

@@ -158,15 +158,21 @@ class Dynamics:
         kernel.derivative(0.0, np.asarray(x, dtype=float), np.empty(self.nstate), *args)
         return args[-1].copy()
 
-    def jacobian(self, speed: float) -> np.ndarray:
-        """∂f/∂x at the centred state x = 0 on straight track (central differences)."""
-        f = self.rhs(speed)
-        x = np.zeros(self.nstate)
+    def jacobian(
+        self, speed: float, x=None, curvature: float = 0.0, cant: float = 0.0
+    ) -> np.ndarray:
+        """∂f/∂x at state ``x`` (default the centred state, 0) in a curve of ``curvature``
+        (1/m) and ``cant`` (rad), default straight track (central differences)."""
+        args = self.args(speed, 0.0, curvature, cant)
+        x = np.zeros(self.nstate) if x is None else np.asarray(x, dtype=float)
+        plus, minus = np.empty(x.size), np.empty(x.size)
         A = np.empty((x.size, x.size))
         for j in range(x.size):
             e = np.zeros_like(x)
             e[j] = JACOBIAN_STEP
-            A[:, j] = (f(0.0, x + e) - f(0.0, x - e)) / (2 * JACOBIAN_STEP)
+            kernel.derivative(0.0, x + e, plus, *args)
+            kernel.derivative(0.0, x - e, minus, *args)
+            A[:, j] = (plus - minus) / (2 * JACOBIAN_STEP)
         return A
 
     def state(self, values: dict[str, float]) -> np.ndarray:
