@@ -32,6 +32,7 @@ CHUNK = 10.0  # s of running between the checks of steadiness
 MAX_SETTLE = 150.0  # s: the longest run (a mode of ζ 0.02 at 0.5 Hz falls 1e4 × in it)
 WINDOW = 2.0  # s: the steadiness window (a whole cycle of modes above 0.5 Hz)
 STEADY = 1e-5  # m: largest wheelset lateral change over the window that counts as steady
+NEUTRAL = 1e-6  # 1/s: eigenvalues this small are the neutral rest positions of frictions
 
 
 @dataclass(frozen=True)
@@ -118,9 +119,11 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
 
 def _slowest(dynamics: Dynamics, x, speed: float, kappa: float, theta: float):
     """The least-damped eigenvalue (positive imaginary part for a pair) of the linearisation
-    about state x in the curve, and the coordinate with the largest share of its mode."""
+    about state x in the curve, and the coordinate with the largest share of its mode; the
+    zero eigenvalues of friction elements (they stick anywhere) are not modes."""
     values, vectors = np.linalg.eig(dynamics.jacobian(speed, x, kappa, theta))
-    values = np.where(values.imag < 0, -np.inf, values.real) + 1j * values.imag
+    neutral = np.abs(values) < NEUTRAL
+    values = np.where((values.imag < 0) | neutral, -np.inf, values.real) + 1j * values.imag
     k = int(np.argmax(values.real))
     lam = complex(values[k])
     mode = np.abs(vectors[: dynamics.ndof, k])

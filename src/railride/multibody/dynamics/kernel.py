@@ -1,7 +1,8 @@
 """The compiled right-hand side of the full vehicle and its fixed-step integrator.
 
-State x = (q, q̇, z): q the n free coordinates, z the piston displacements (m) of the
-dampers with series stiffness. M q̈ = −K q − C q̇ − K_r φ_w − C_r φ̇_w + F_contact + F_nl,
+State x = (q, q̇, z, s): q the n free coordinates, z the piston displacements (m) of the
+dampers with series stiffness (and of the air springs' orifice branches), s the forces (N)
+of the friction elements. M q̈ = −K q − C q̇ − K_r φ_w − C_r φ̇_w + F_contact + F_nl,
 with φ_w the wheelset rolls that rigid contact ties to each wheelset's lateral position on
 the rails, and the nonlinear elements acting along their kinematic rows D (elongation D·q).
 
@@ -21,6 +22,12 @@ Arguments (all arrays, SI):
 - ``track`` (2, ns): track alignment (m, left) and its slope along s, uniform from s0;
 - ``Db`` (nb, n), ``bx``, ``bf``: bump stop rows and their force table (|δ| → N);
 - ``Dd`` (nd, n), ``dmp`` (nd, 4): series dampers' rows and (k_series, c, v_blow-off, c_beyond);
+- ``Df`` (nf, n), ``fr`` (nf, 3): friction elements' rows and (stick stiffness k, sliding
+  force F, exponent m): a spring k in series with a Coulomb slider, its force s regularised
+  as Bouc–Wen hysteresis ṡ = k δ̇ (1 − |s/F|^m) while |s| grows, k δ̇ while it falls (m → ∞
+  is the exact stick–slip element; a force held below F never slides). The knee is resolved
+  while k|δ̇|·dt ≪ F/m; a coarser step is still stable (the growth never turns negative: s
+  passes F by at most k|δ̇|dt and stops there, and the force is clipped at ±F);
 - ``lateral_mass`` (n): the mass on each lateral coordinate (0 elsewhere), loaded by the
   curve's non-compensated acceleration V²κ − gθ; ``wheel`` (nw, 4) an output (below).
 
@@ -116,6 +123,8 @@ def derivative(
     bf,
     Dd,
     dmp,
+    Df,
+    fr,
     lateral_mass,
     wheel,
 ):
@@ -183,6 +192,15 @@ def derivative(
         dx[2 * n + d] = _piston_rate(force, dmp[d, 1], dmp[d, 2], dmp[d, 3])
         for j in range(n):
             f[j] -= Dd[d, j] * force
+    nd = Dd.shape[0]
+    for e in range(Df.shape[0]):
+        held = x[2 * n + nd + e]
+        rate = Df[e] @ v
+        grow = max(0.0, 1.0 - abs(held / fr[e, 1]) ** fr[e, 2]) if rate * held > 0.0 else 1.0
+        dx[2 * n + nd + e] = fr[e, 0] * rate * grow
+        force = min(max(held, -fr[e, 1]), fr[e, 1])
+        for j in range(n):
+            f[j] -= Df[e, j] * force
     for j in range(n):
         dx[j] = v[j]
         dx[n + j] = minv[j] * f[j]

@@ -18,6 +18,9 @@ from railride.multibody.dynamics import kernel
 from railride.multibody.guidance.tables import Guidance
 
 Lateral = tuple[str, str, str, tuple[float, float, float]]  # name, body a, body b, point (m)
+# name, body a, body b, point (m), axis ("x", "y" or "z"), the element's parameters
+Along = tuple[str, str, str, tuple[float, float, float], str, tuple[float, ...]]
+FRICTION_EXPONENT = 20.0  # Bouc–Wen m of the friction elements: the stick–slip knee's sharpness
 JACOBIAN_STEP = 1e-7  # m, rad, m/s, rad/s: central differences of the linearisation
 
 
@@ -54,6 +57,9 @@ class Dynamics:
     wall: float = 0.0  # N/m: lateral rail stiffness beyond the guidance table
     lateral_mass: np.ndarray = field(default_factory=lambda: np.zeros(0))  # kg on each y
     lead_x: float = 0.0  # m, the leading wheelset ahead of the car centre
+    Df: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    fr: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    frictions: tuple[str, ...] = ()
 
     @property
     def ndof(self) -> int:
@@ -61,7 +67,7 @@ class Dynamics:
 
     @property
     def nstate(self) -> int:
-        return 2 * self.ndof + self.Dd.shape[0]
+        return 2 * self.ndof + self.Dd.shape[0] + self.Df.shape[0]
 
     def index(self, dof: str) -> int:
         return self.dofs.index(dof)
@@ -120,6 +126,8 @@ class Dynamics:
             self.bf,
             self.Dd,
             self.dmp,
+            self.Df,
+            self.fr,
             self.lateral_mass,
             np.zeros((self.wx.size, 4)),
         )
@@ -193,24 +201,32 @@ def build(
     bump_table: tuple[Sequence[float], Sequence[float]] = ((1.0, 2.0), (0.0, 0.0)),
     dampers: tuple[Lateral, ...] = (),
     damper: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0),
+    series: tuple[Along, ...] = (),
+    frictions: tuple[Along, ...] = (),
     wall: float = 0.0,
 ) -> Dynamics:
     """Dynamics of ``description`` with the named wheelsets (bodies with y, roll, yaw) on
     ``guidance``, each carrying the axle load ``load`` (N). ``bumps`` and ``dampers``: lateral
     elements (name, body a, body b at a point) with the bump force table (m, N) and the
-    damper's (k_series, c, v_blow-off, c_beyond); ``wall`` the lateral rail stiffness (N/m)
-    beyond the guidance table."""
+    damper's (k_series, c, v_blow-off, c_beyond); ``series`` more such dampers along any axis
+    with their own parameters (the air springs' orifice branches); ``frictions`` friction
+    elements along an axis with (stick stiffness N/m, sliding force N); ``wall`` the lateral
+    rail stiffness (N/m) beyond the guidance table."""
     model = assemble(description)
     rolls = [model.dof_index(f"{w}.roll") for w in wheelsets]
     free = [i for i in range(model.ndof) if i not in rolls]
     K, C = model.K, model.C
     lead_x = description.body(wheelsets[0]).cg[0]
 
-    def lateral(a: str, b: str, at) -> np.ndarray:
-        return (model.point_row(b, at, "y") - model.point_row(a, at, "y"))[free]
+    def row(a: str, b: str, at, axis: str = "y") -> np.ndarray:
+        return (model.point_row(b, at, axis) - model.point_row(a, at, axis))[free]
 
-    Db = np.array([lateral(a, b, at) for _, a, b, at in bumps]).reshape(len(bumps), len(free))
-    Dd = np.array([lateral(a, b, at) for _, a, b, at in dampers]).reshape(len(dampers), len(free))
+    def rows(elements) -> np.ndarray:
+        return np.array([row(*e[1:5]) for e in elements]).reshape(len(elements), len(free))
+
+    Db = rows([(*b, "y") for b in bumps])
+    Dd = rows([(*d, "y") for d in dampers] + list(series))
+    dmp = [tuple(damper)] * len(dampers) + [tuple(e[5]) for e in series]
     dofs = tuple(model.dofs[i] for i in free)
     return Dynamics(
         name=description.name,
@@ -235,15 +251,20 @@ def build(
         bx=np.asarray(bump_table[0], dtype=float),
         bf=np.asarray(bump_table[1], dtype=float),
         Dd=Dd,
-        dmp=np.tile(np.asarray(damper, dtype=float), (len(dampers), 1)),
+        dmp=np.array(dmp, dtype=float).reshape(len(dmp), 4),
         track=np.zeros((2, 2)),
         track_start=0.0,
         track_step=1.0,
-        dampers=tuple(d[0] for d in dampers),
+        dampers=tuple(d[0] for d in dampers) + tuple(e[0] for e in series),
         bumps=tuple(b[0] for b in bumps),
         wall=float(wall),
         lateral_mass=np.array(
             [model.M[i, i] if d.endswith(".y") else 0.0 for i, d in zip(free, dofs, strict=True)]
         ),
         lead_x=float(lead_x),
+        Df=rows(frictions),
+        fr=np.array([(*e[5], FRICTION_EXPONENT) for e in frictions], dtype=float).reshape(
+            len(frictions), 3
+        ),
+        frictions=tuple(e[0] for e in frictions),
     )

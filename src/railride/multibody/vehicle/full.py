@@ -6,10 +6,13 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from railride.errors import InputError
+from railride.model.description import SIDES
 from railride.multibody.dynamics.system import Dynamics, build
 from railride.multibody.guidance.tables import from_profiles
-from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x
+from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x, secondary_load
 
 
 def shipped() -> list[str]:
@@ -75,5 +78,45 @@ def load(name_or_path: str) -> Dynamics:
             for j, xb in bogies
         ),
         damper=(d.series_stiffness, d.damping, d.blow_off_velocity, d.blow_off_damping),
+        series=_air_springs(p),
+        frictions=_frictions(p),
         wall=c.rail_lateral_stiffness,
+    )
+
+
+def _sides(p: FullVehicle, height: float):
+    """(j, side, point) of each secondary side, front bogie first."""
+    d = p.secondary.half_spacing
+    for j, xb in enumerate(bogie_x(p), 1):
+        for side, sign in SIDES:
+            yield j, side, (xb, sign * d, height)
+
+
+def _air_springs(p: FullVehicle):
+    """The orifice branches: the stiffness K2 in series with the orifice damping (no
+    blow-off), vertical at each secondary side."""
+    a = p.air_spring
+    if a is None:
+        return ()
+    k2, c = a.stiffness(secondary_load(p))[1], a.orifice_damping
+    return tuple(
+        (f"air_spring_{j}_{side}", f"bogie_{j}", "car_body", at, "z", (k2, c, np.inf, c))
+        for j, side, at in _sides(p, p.secondary.height)
+    )
+
+
+def _frictions(p: FullVehicle):
+    f = p.friction
+    if f is None:
+        return ()
+    return tuple(
+        (
+            f"friction_{j}_{side}",
+            f"bogie_{j}",
+            "car_body",
+            at,
+            f.axis,
+            (f.stick_stiffness, f.sliding_force),
+        )
+        for j, side, at in _sides(p, f.height)
     )

@@ -13,13 +13,26 @@ bogie: primary per axle box (longitudinal, lateral, vertical spring-dampers, the
 ones preloaded by the weight they carry); secondary per side (longitudinal, lateral,
 vertical springs, vertical damper, the bending stiffness as a longitudinal spring pair, the
 anti-roll bar as a vertical spring pair k/(2d²), yaw dampers if fitted); the lateral damper (series stiffness,
-blow-off) and the lateral bump stop are nonlinear and added by ``railride.multibody``.
+blow-off) and the lateral bump stop are nonlinear and added by ``railride.multibody``, as
+are, if the file has them, the air springs' orifice branches and the friction elements.
+
+Air springs (``[air_spring]``, one per secondary side, replacing the vertical spring): the
+three-element model of Oda & Nishimura (1970, Bull. JSME 13(55):43–50) with the linearised
+thermodynamics of Presthus (2002, Luleå Univ. of Technology, MSc thesis "Derivation of air
+spring model parameters for train simulation") and Berg (1999, Veh. Syst. Dyn. 33 suppl.,
+528–539): the static load W sets the gauge pressure p = W/A; the area stiffness p·dA/dz,
+in parallel with the volume stiffness of bellows and reservoir together n·p_abs·A²/(V_b+V_r)
+(the linear spring of the description), in parallel with the orifice branch: the extra
+stiffness n·p_abs·A²/V_b − n·p_abs·A²/(V_b+V_r) that the bellows alone has, in series with
+the orifice damping c (a series damper of the dynamics). Low frequencies see the first two,
+high ones all three: K(ω) = K0 + K2·iωc/(K2 + iωc).
 """
 
 from __future__ import annotations
 
 from pydantic import Field, model_validator
 
+from railride.errors import InputError
 from railride.files import NonNegative, Positive, Strict
 from railride.model.assembly import GRAVITY
 from railride.model.description import SIDES, Body, BodyPoint, ModelDescription, SpringDamper
@@ -58,7 +71,7 @@ class Secondary(Strict):
     height: float = Positive  # m above rail
     longitudinal_stiffness: float = Positive  # N/m per side
     lateral_stiffness: float = Positive
-    vertical_stiffness: float = Positive
+    vertical_stiffness: float = NonNegative  # 0 where an air spring replaces the spring
     vertical_damping: float = NonNegative  # N·s/m per side
     bending_stiffness: float = NonNegative  # N·m/rad per side (yaw, car body to bogie)
     anti_roll_stiffness: float = NonNegative  # N·m/rad per bogie
@@ -98,6 +111,41 @@ class BumpStop(Strict):
         return self
 
 
+ATMOSPHERE = 101_325.0  # Pa, standard atmosphere (ISO 2533)
+
+
+class AirSpring(Strict):
+    """One per secondary side (module docstring): effective area A (m²), its growth per metre
+    of compression (m²/m), bellows and reservoir volumes (m³), polytropic index n (1
+    isothermal to 1.4 adiabatic) and the orifice's linear damping (N·s/m)."""
+
+    effective_area: float = Positive
+    area_gradient: float  # m²/m, any sign
+    bellows_volume: float = Positive
+    reservoir_volume: float = Positive
+    polytropic_index: float = Field(ge=1.0, le=1.4)
+    orifice_damping: float = Positive
+
+    def stiffness(self, load: float) -> tuple[float, float]:
+        """(K0, K2) (N/m) under the static ``load`` (N): the low-frequency stiffness (area
+        and both volumes) and the orifice branch's stiffness (bellows alone minus both)."""
+        gauge = load / self.effective_area
+        na2 = self.polytropic_index * (gauge + ATMOSPHERE) * self.effective_area**2
+        both = na2 / (self.bellows_volume + self.reservoir_volume)
+        return gauge * self.area_gradient + both, na2 / self.bellows_volume - both
+
+
+class Friction(Strict):
+    """One per secondary side, bogie frame to car body along ``axis`` ("y" lateral, "z"
+    vertical, e.g. friction wedges or side bearers): a stick stiffness in series with a
+    Coulomb slider of the sliding force, regularised as Bouc–Wen hysteresis (kernel)."""
+
+    axis: str = Field(pattern="^[yz]$")
+    height: float = Positive  # m above rail
+    sliding_force: float = Positive  # N
+    stick_stiffness: float = Positive  # N/m
+
+
 class Contact(Strict):
     wheel: str = Field(min_length=1)  # profile name or file (railride.contact.profiles)
     rail: str = Field(min_length=1)
@@ -122,6 +170,8 @@ class FullVehicle(Strict):
     lateral_damper: LateralDamper
     bump_stop: BumpStop
     contact: Contact
+    air_spring: AirSpring | None = None
+    friction: Friction | None = None
 
 
 def bogie_x(p: FullVehicle) -> tuple[float, float]:
@@ -142,8 +192,29 @@ def axle_load(p: FullVehicle) -> float:
     return total * GRAVITY / 4.0
 
 
+def secondary_load(p: FullVehicle) -> float:
+    """Static load of one secondary side (N): a quarter of the car body's weight."""
+    return p.car_body.mass * GRAVITY / 4
+
+
+def _check_vertical(p: FullVehicle, source: str) -> None:
+    """An air spring replaces the secondary vertical spring: exactly one of the two."""
+    k, air = p.secondary.vertical_stiffness, p.air_spring
+    key, message = "secondary.vertical_stiffness", ""
+    if air is None and k <= 0:
+        message = f"must be > 0 without an [air_spring] (got {k:g})"
+    elif air is not None and k != 0:
+        message = f"must be 0: [air_spring] replaces it (got {k:g})"
+    elif air is not None and air.stiffness(secondary_load(p))[0] <= 0:
+        key, message = "air_spring.area_gradient", "the static stiffness (area + volumes) is ≤ 0"
+    if message:
+        raise InputError(message, source=source, key=key)
+
+
 def build(p: FullVehicle, name: str, source: str) -> ModelDescription:
-    """Bodies and linear elements of the full vehicle."""
+    """Bodies and linear elements of the full vehicle (InputError naming the key if an air
+    spring and a vertical spring are both or neither given)."""
+    _check_vertical(p, source)
     cb, bg, ws = p.car_body, p.bogie, p.wheelset
     r0 = p.contact.wheel_radius
     bodies = [
@@ -159,7 +230,10 @@ def build(p: FullVehicle, name: str, source: str) -> ModelDescription:
     elements: list[SpringDamper] = []
     pri, sec = p.primary, p.secondary
     primary_load = (cb.mass / 2 + bg.mass) * GRAVITY / 4  # per axle box (4 per bogie)
-    secondary_load = cb.mass * GRAVITY / 4  # per side
+    air = p.air_spring
+    vertical = sec.vertical_stiffness + (
+        0.0 if air is None else air.stiffness(secondary_load(p))[0]
+    )
     for j, xb in enumerate(bogie_x(p), 1):
         bogie = f"bogie_{j}"
         bodies.append(
@@ -209,7 +283,7 @@ def build(p: FullVehicle, name: str, source: str) -> ModelDescription:
             for axis, k_, c_, load, tag in (
                 ("x", sec.longitudinal_stiffness, 0.0, 0.0, "x"),
                 ("y", sec.lateral_stiffness, 0.0, 0.0, "y"),
-                ("z", sec.vertical_stiffness, sec.vertical_damping, secondary_load, "z"),
+                ("z", vertical, sec.vertical_damping, secondary_load(p), "z"),
                 ("x", sec.bending_stiffness / sec.half_spacing**2, 0.0, 0.0, "bending"),
                 ("z", sec.anti_roll_stiffness / (2 * sec.half_spacing**2), 0.0, 0.0, "anti_roll"),
                 ("x", 0.0, sec.yaw_damping, 0.0, "yaw_damper"),
