@@ -181,6 +181,7 @@ def test_a_sliding_mass_stops_where_coulomb_says_and_stays():
 EXAMPLE = Path(__file__).parents[2] / "examples/ttx-air-spring.toml"
 
 
+@pytest.mark.slow
 def test_air_spring_car_is_the_spring_car_at_low_frequency():
     # examples/ttx-air-spring.toml: ttx.toml with its 450 kN/m vertical springs replaced by air
     # springs whose area + volume stiffness is 450 kN/m: the same K; and an orifice branch

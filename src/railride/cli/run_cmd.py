@@ -35,6 +35,9 @@ def run(
     if kind == "spectral":
         _run_spectral(scenario, out, quiet)
         return
+    if kind == "multibody":
+        _run_multibody(scenario, out, quiet)
+        return
     from railride.scenario import report
     from railride.scenario.run import run_file
 
@@ -79,3 +82,20 @@ def _run_spectral(scenario: Path, out: Path, quiet: bool) -> None:
     if not quiet:
         Console().print(spectral.table(summary))
         Console().print(f"results in {out}/ (summary.json, spectral.png)")
+
+
+def _run_multibody(scenario: Path, out: Path, quiet: bool) -> None:
+    """A full-vehicle scenario (``kind = "multibody"``): `railride.multibody.analysis.ride`."""
+    from railride.files import read_toml, validate
+    from railride.multibody.analysis import ride, ride_report
+    from railride.scenario.schema import MultibodyScenario
+
+    spec = validate(MultibodyScenario, read_toml(scenario), str(scenario))
+    console = Console(stderr=True, quiet=quiet)
+    with console.status("starting") as status:
+        result = ride.run(spec, str(scenario), progress=lambda text: status.update(text))
+        status.update("writing results")
+        ride_report.write(result, out)
+    if not quiet:
+        Output().print(ride_report.table(result))
+        Output().print(f"results in {out}/ ({', '.join(ride_report.FILES)})")

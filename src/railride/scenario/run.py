@@ -301,6 +301,20 @@ def _defects_end(scenario: Scenario) -> float | None:
     return max(ends) if ends else None
 
 
+def check_comfort_rate(dt: float, comfort_spec, source: str) -> None:
+    """Refuse (key ``time_step``) a step that samples too coarsely for the comfort bands of
+    ``comfort_spec`` (a ComfortSpec) and the ISO 8041-1 weightings."""
+    top = max(comfort_spec.lines_band[1], comfort_spec.integral_band[1])
+    needed = max(NYQUIST_MARGIN * top, max(MINIMUM_RATE["matched"].values()))
+    require(
+        1.0 / dt >= needed,
+        f"{dt:g} s samples at {1 / dt:g} Hz, too coarse for the comfort evaluation (band up to "
+        f"{top:g} Hz, ISO 8041-1 weightings); use time_step ≤ {1 / needed:.3g} s",
+        source,
+        "time_step",
+    )
+
+
 def _check_timing(scenario, model, profile, motions, spread, source):
     dt = scenario.time_step
     fastest = max(float(v.max()) for _, v in motions)
@@ -313,15 +327,7 @@ def _check_timing(scenario, model, profile, motions, spread, source):
         source,
         "time_step",
     )
-    top = max(scenario.comfort.lines_band[1], scenario.comfort.integral_band[1])
-    needed = max(NYQUIST_MARGIN * top, max(MINIMUM_RATE["matched"].values()))
-    require(
-        1.0 / dt >= needed,
-        f"{dt:g} s samples at {1 / dt:g} Hz, too coarse for the comfort evaluation (band up to "
-        f"{top:g} Hz, ISO 8041-1 weightings); use time_step ≤ {1 / needed:.3g} s",
-        source,
-        "time_step",
-    )
+    check_comfort_rate(dt, scenario.comfort, source)
     end = _defects_end(scenario)
     if end is not None:
         last = min(float(s[-1]) for s, _ in motions) - spread

@@ -328,3 +328,37 @@ def vehicle_for(name: str, source: str):
 def require(condition: bool, message: str, source: str, key: str) -> None:
     if not condition:
         raise InputError(message, source=source, key=key)
+
+
+class AlignmentInput(Strict):
+    """Random lateral alignment of the rails from a standard spectrum (docs/track.md): the
+    one irregularity the full vehicle's lateral model takes."""
+
+    family: Literal["fra", "german"]
+    level: int | Literal["low", "high"]
+    wavelength_min: float | None = Field(default=None, gt=0)  # m
+    wavelength_max: float | None = Field(default=None, gt=0)  # m
+    seed: int = 0
+
+
+class MultibodyScenario(Strict):
+    """``kind = "multibody"``: a full vehicle on wheel–rail contact (``railride.multibody``)
+    at one constant speed on straight track with a random alignment; docs/multibody.md."""
+
+    kind: Literal["multibody"]
+    name: str = Field(min_length=1)
+    title: str = ""
+    vehicle: str  # a shipped full vehicle (manchester-v1, ttx) or a file beside the scenario
+    speed_kmh: SpeedKmh
+    duration: float = Field(gt=0)  # s
+    time_step: float = Field(default=1e-3, gt=0)  # s, the RK4 step
+    settle: float = Field(default=2.0, ge=0)  # s at the start left out of the evaluation
+    floor_height: float = Field(default=1.1, gt=0)  # m above rail, the floor points
+    irregularity: AlignmentInput | None = None  # none: perfect straight track
+    comfort: ComfortSpec = ComfortSpec()
+
+    @model_validator(mode="after")
+    def _settle(self):
+        if self.settle >= self.duration:
+            raise ValueError(f"settle ({self.settle:g} s) must be shorter than the duration")
+        return self

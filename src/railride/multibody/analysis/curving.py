@@ -88,11 +88,7 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
         last = out[-int(round(WINDOW / (dt * every))) - 1 :, ys]
         steady = bool(np.abs(last - x[ys]).max() < STEADY)
     slowest, dof = _slowest(dynamics, x, speed, kappa, theta)
-    forces = dynamics.wheel_forces(x, speed, kappa, theta)
-    left, right, QL, QR = forces.T
-    g = dynamics.guidance
-    transfer = g.r0 * (left + right) / (2 * g.e0)
-    q = np.stack([QL - transfer, QR + transfer], axis=1)
+    y, q, sum_y = wheel_quantities(dynamics, dynamics.wheel_forces(x, speed, kappa, theta))
     lead = dynamics.lead_x
     xw = lead - dynamics.wx
     yaw = np.array([x[dynamics.index(f"{w}.yaw")] for w in dynamics.wheelsets])
@@ -101,20 +97,32 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
         radius=radius,
         cant=theta,
         speed=speed,
-        y=np.stack([-left, right], axis=1),
+        y=y,
         q=q,
         q0=0.5 * axle,
-        sum_y=left + right,
+        sum_y=sum_y,
         prudhomme=10e3 + axle / 3.0,
         angle_of_attack=yaw - kappa * xw,
         lateral=x[ys] - 0.5 * kappa * xw**2,
         steady=steady,
-        total_lateral=float(np.sum(left + right)),
+        total_lateral=float(np.sum(sum_y)),
         non_compensated=speed**2 * kappa - G * theta,
         settled_after=elapsed,
         slowest=slowest,
         slowest_dof=dof,
     )
+
+
+def wheel_quantities(dynamics: Dynamics, forces: np.ndarray):
+    """(Y, Q, ΣY) from the kernel's wheel output (..., nw, 4): Y and Q (..., nw, 2) per
+    wheel (left, right) as in the module docstring, with the quasi-static load transfer of
+    the lateral force at rail level; ΣY (..., nw) the rails' lateral force on each wheelset
+    (+y, left), i.e. the wheelset's push on the track to the right (a left curve's outside)."""
+    left, right = forces[..., 0], forces[..., 1]
+    g = dynamics.guidance
+    transfer = g.r0 * (left + right) / (2 * g.e0)
+    q = np.stack([forces[..., 2] - transfer, forces[..., 3] + transfer], axis=-1)
+    return np.stack([-left, right], axis=-1), q, left + right
 
 
 def _slowest(dynamics: Dynamics, x, speed: float, kappa: float, theta: float):

@@ -211,13 +211,19 @@ def rk4(x0, dt, steps, every, *args):
     """Classical fourth-order Runge–Kutta, ``steps`` steps of ``dt`` (s) from x0 at t = 0, on
     derivative(t, x, dx, *args); the state every ``every`` steps, the first row x0:
     (steps // every + 1, x0.size)."""
+    return rk4_from(0.0, x0, dt, steps, every, *args)
+
+
+@njit(cache=True)
+def rk4_from(t0, x0, dt, steps, every, *args):
+    """``rk4`` from x0 at time t0 (s): a run continued in pieces."""
     m = x0.size
     out = np.empty((steps // every + 1, m))
     out[0] = x0
     x = x0.copy()
     k1, k2, k3, k4, tmp = np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     for step in range(steps):
-        t = step * dt
+        t = t0 + step * dt
         derivative(t, x, k1, *args)
         for j in range(m):
             tmp[j] = x[j] + 0.5 * dt * k1[j]
@@ -233,3 +239,18 @@ def rk4(x0, dt, steps, every, *args):
         if (step + 1) % every == 0:
             out[(step + 1) // every] = x
     return out
+
+
+@njit(cache=True)
+def evaluate(times, states, n, *args):
+    """At each (time, state) row: the n accelerations (s, n) and the wheel forces and loads
+    of ``derivative``'s ``wheel`` output (s, nw, 4)."""
+    wheel = args[-1]
+    acc = np.empty((times.size, n))
+    forces = np.empty((times.size, wheel.shape[0], 4))
+    dx = np.empty(states.shape[1])
+    for k in range(times.size):
+        derivative(times[k], states[k].copy(), dx, *args)
+        acc[k] = dx[n : 2 * n]
+        forces[k] = wheel
+    return acc, forces

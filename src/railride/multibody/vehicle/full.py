@@ -21,25 +21,31 @@ def shipped() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load(name_or_path: str) -> Dynamics:
-    """The dynamics of a full-vehicle file (errors name the file and the key)."""
-    from railride.vehicles import load as load_vehicle
+def path_of(name_or_path: str) -> Path:
+    """The file of a shipped full vehicle, of a shipped vehicle, or the path given."""
     from railride.vehicles import resolve
     from railride.vehicles import shipped as shipped_vehicles
 
     if name_or_path in shipped():
-        path = Path(
+        return Path(
             str(resources.files("railride.multibody").joinpath("vehicles", f"{name_or_path}.toml"))
         )
-    elif name_or_path in shipped_vehicles():
-        path = resolve(name_or_path)
-    else:
-        path = Path(name_or_path)
-        if not path.exists():
-            raise InputError(
-                f"no such vehicle file, and not a shipped full vehicle (shipped: {', '.join(shipped())})",
-                source=name_or_path,
-            )
+    if name_or_path in shipped_vehicles():
+        return resolve(name_or_path)
+    path = Path(name_or_path)
+    if not path.exists():
+        raise InputError(
+            f"no such vehicle file, and not a shipped full vehicle (shipped: {', '.join(shipped())})",
+            source=name_or_path,
+        )
+    return path
+
+
+def load(name_or_path: str) -> Dynamics:
+    """The dynamics of a full-vehicle file (errors name the file and the key)."""
+    from railride.vehicles import load as load_vehicle
+
+    path = path_of(name_or_path)
     vehicle = load_vehicle(str(path))
     p = vehicle.parameters
     if not isinstance(p, FullVehicle):

@@ -1,0 +1,254 @@
+"""Time-domain runs of a full vehicle (scenario ``kind = "multibody"``): one constant speed
+on straight track with a random alignment, the compiled RK4 run in one-second pieces (the
+progress), then per sample the car body floor's lateral accelerations and the wheel–rail
+forces, and from those the comfort (ISO 2631-1 / EN 12299 and Sperling, ``railride.comfort``)
+and the safety quantities (Y/Q, ΣY, ΔQ/Q0 per wheel, as ``curving``).
+
+Floor points: lateral acceleration at the car centre and above each bogie centre at
+``floor_height`` above rail, a_y = ÿ + x ψ̈ − (z − z_cg) φ̈ (rows of ``railride.model``).
+The first ``settle`` seconds (the centred vehicle meeting the alignment) are recorded but
+left out of the evaluation. 2 m sliding means of Y/Q and ΣY are given beside the peaks (the
+processing of EN 14363 is not applied otherwise: no 20 Hz low-pass, no percentiles).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from railride import comfort
+from railride.comfort.report import comfort_report
+from railride.errors import InputError
+from railride.limits import bound
+from railride.model.assembly import assemble
+from railride.multibody.analysis.curving import wheel_quantities
+from railride.multibody.dynamics import kernel
+from railride.multibody.dynamics.step import SAFETY, stability_limit
+from railride.multibody.dynamics.system import Dynamics
+from railride.multibody.vehicle.full import load, path_of, shipped
+from railride.scenario.run import check_comfort_rate
+from railride.scenario.schema import MultibodyScenario, require
+from railride.track.irregularities import synthesise
+
+PIECE = 1.0  # s of simulated time per progress report
+SLIDING = 2.0  # m: the sliding mean of Y/Q and ΣY
+
+
+@dataclass(frozen=True)
+class Ride:
+    """A run's records (SI, one row per sample) and its evaluation (``summary``)."""
+
+    scenario: MultibodyScenario
+    source: str
+    dynamics: Dynamics
+    time: np.ndarray  # (s,)
+    coordinates: np.ndarray  # (s, n) the free coordinates (m, rad)
+    floor: dict[str, np.ndarray]  # name → lateral acceleration (m/s²)
+    lateral_on_rails: np.ndarray  # (s, nw) m, wheelset against its track alignment
+    y: np.ndarray  # (s, nw, 2) N, wheel on rail, towards that rail's field side
+    q: np.ndarray  # (s, nw, 2) N
+    sum_y: np.ndarray  # (s, nw) N
+    alignment: np.ndarray  # (s,) m under the leading wheelset
+    summary: dict
+
+
+def run(spec: MultibodyScenario, source: str, progress=None) -> Ride:
+    """Run ``spec`` (from the scenario file ``source``); ``progress(text)`` hears each stage."""
+    say = progress or (lambda text: None)
+    say("loading the vehicle and its contact tables")
+    path = _vehicle_path(spec.vehicle, source)
+    dynamics = load(str(path))
+    speed = spec.speed_kmh / 3.6
+    _check_step(spec, dynamics, speed, source)
+    length = speed * spec.duration
+    profile = None
+    if spec.irregularity is not None:
+        i = spec.irregularity
+        try:
+            profile = synthesise(
+                i.family,
+                i.level,
+                max(length + dynamics.wx.max() + 1.0, i.wavelength_max or 0.0, 1.0),
+                wavelength_min=i.wavelength_min,
+                wavelength_max=i.wavelength_max,
+                seed=i.seed,
+                components=("alignment",),
+                start=-float(dynamics.wx.max()) - 1.0,
+            )
+        except InputError as exc:
+            detail = str(exc).split(": ", 1)[-1]
+            raise InputError(detail, source=source, key="irregularity") from None
+        dynamics = dynamics.on_alignment(profile, length + 1.0)
+    args = dynamics.args(speed)
+    dt = spec.time_step
+    per = int(round(PIECE / dt))
+    total = int(round(spec.duration / dt))
+    x = np.zeros(dynamics.nstate)
+    pieces = [x[None, :]]
+    for start in range(0, total, per):
+        say(f"simulating {start * dt:.0f} / {spec.duration:g} s at {spec.speed_kmh:g} km/h")
+        out = kernel.rk4_from(start * dt, x, dt, min(per, total - start), 1, *args)
+        pieces.append(out[1:])
+        x = out[-1]
+    states = np.vstack(pieces)
+    t = np.arange(states.shape[0]) * dt
+    say("evaluating comfort and safety")
+    n = dynamics.ndof
+    acc, forces = kernel.evaluate(t, states, n, *args)
+    y, q, sum_y = wheel_quantities(dynamics, forces)
+    floor = {name: acc @ row for name, row in _floor_rows(spec, path, dynamics).items()}
+    ys = [dynamics.index(f"{w}.y") for w in dynamics.wheelsets]
+    track = np.zeros((t.size, len(ys)))
+    if profile is not None:
+        s = speed * t[:, None] - dynamics.wx[None, :]
+        track = profile.component_and_slope("alignment", s.ravel())[0].reshape(s.shape)
+    ride = Ride(
+        spec,
+        source,
+        dynamics,
+        t,
+        states[:, :n],
+        floor,
+        states[:, ys] - track,
+        y,
+        q,
+        sum_y,
+        track[:, 0],
+        {},
+    )
+    ride.summary.update(_summary(ride, path))
+    return ride
+
+
+def _vehicle_path(name: str, source: str) -> Path:
+    """A shipped full vehicle, or a file relative to the scenario's folder."""
+    if name in shipped():
+        return path_of(name)
+    path = Path(source).parent / name
+    require(
+        path.exists(),
+        f"no such full-vehicle file {str(path)!r}, and not a shipped full vehicle "
+        f"(shipped: {', '.join(shipped())})",
+        source,
+        "vehicle",
+    )
+    return path
+
+
+def _check_step(spec: MultibodyScenario, dynamics: Dynamics, speed: float, source: str) -> None:
+    """The step within the RK4 stability region (with SAFETY), fine enough for the comfort
+    weightings, and a run of a bounded number of steps."""
+    dt = spec.time_step
+    limit = SAFETY * stability_limit(np.linalg.eigvals(dynamics.jacobian(speed)))
+    require(
+        dt <= limit,
+        f"{dt:g} s is beyond {SAFETY:g} × the RK4 stability limit at {spec.speed_kmh:g} km/h; "
+        f"use time_step ≤ {limit:.3g} s",
+        source,
+        "time_step",
+    )
+    check_comfort_rate(dt, spec.comfort, source)
+    bound(
+        spec.duration / dt,
+        "RAILRIDE_MAX_STEPS",
+        f"duration {spec.duration:g} s at time_step {dt:g} s is a run of so many steps",
+        source=source,
+        key="duration",
+    )
+
+
+def _floor_rows(spec: MultibodyScenario, path: Path, dynamics: Dynamics) -> dict:
+    """Rows (n) giving the floor points' lateral acceleration from the accelerations."""
+    from railride.vehicles import load as load_vehicle
+
+    description = load_vehicle(str(path)).description
+    model = assemble(description)
+    free = [model.dofs.index(d) for d in dynamics.dofs]
+    points = {"floor_centre": 0.0}
+    for body in description.bodies:
+        if body.name.startswith("bogie_"):
+            points[f"floor_above_{body.name}"] = body.cg[0]
+    return {
+        name: model.point_row("car_body", (x, 0.0, spec.floor_height), "y")[free]
+        for name, x in points.items()
+    }
+
+
+def _summary(ride: Ride, path: Path) -> dict:
+    spec, d = ride.scenario, ride.dynamics
+    dt = spec.time_step
+    fs = 1.0 / dt
+    keep = ride.time >= spec.settle
+    records = {name: a[keep] for name, a in ride.floor.items()}
+    iso = comfort_report(records, fs, dict.fromkeys(records, "y"))
+    channels = {
+        name: {
+            "iso2631_en12299": iso["channels"][name],
+            "sperling": comfort.wz_families(
+                a, fs, "lateral", spec.comfort.lines_band, spec.comfort.integral_band
+            ),
+        }
+        for name, a in records.items()
+    }
+    speed = spec.speed_kmh / 3.6
+    window = max(1, int(round(SLIDING / (speed * dt))))
+    q0 = 0.5 * float(d.load[0])
+    yq = ride.y[keep] / ride.q[keep]
+    wheels = []
+    for w, name in enumerate(d.wheelsets):
+        for k, side in enumerate(("left", "right")):
+            wheels.append(
+                {
+                    "wheelset": name,
+                    "side": side,
+                    "Y_over_Q_max": float(yq[:, w, k].max()),
+                    "Y_over_Q_max_2m": float(_sliding(yq[:, w, k], window).max()),
+                    "Y_max_kN": float(ride.y[keep, w, k].max() / 1e3),
+                    "Q_min_kN": float(ride.q[keep, w, k].min() / 1e3),
+                    "Q_max_kN": float(ride.q[keep, w, k].max() / 1e3),
+                    "unloading_max": float((q0 - ride.q[keep, w, k]).max() / q0),
+                }
+            )
+    sum_y = np.abs(ride.sum_y[keep])
+    wheelsets = [
+        {
+            "name": name,
+            "sum_Y_max_kN": float(sum_y[:, w].max() / 1e3),
+            "sum_Y_max_2m_kN": float(np.abs(_sliding(ride.sum_y[keep, w], window)).max() / 1e3),
+            "lateral_on_rails_max_mm": float(np.abs(ride.lateral_on_rails[keep, w]).max() * 1e3),
+        }
+        for w, name in enumerate(d.wheelsets)
+    ]
+    return {
+        "scenario": {"name": spec.name, "title": spec.title, "settings": spec.model_dump()},
+        "vehicle": {"name": d.name, "file": str(path), "coordinates": d.ndof, "states": d.nstate},
+        "engine": f"compiled classical RK4 at {dt:g} s on the wheel–rail contact tables "
+        "(railride.multibody); straight track, lateral alignment only",
+        "speed_km_h": spec.speed_kmh,
+        "speed_m_s": speed,
+        "evaluated_s": [spec.settle, spec.duration],
+        "comfort": {
+            "channels": channels,
+            **{k: v for k, v in iso.items() if k not in ("channels", "fs")},
+        },
+        "safety": {
+            "wheels": wheels,
+            "wheelsets": wheelsets,
+            "static_wheel_load_kN": q0 / 1e3,
+            "prudhomme_limit_kN": (10e3 + 2 * q0 / 3) / 1e3,
+            "sliding_mean_m": SLIDING,
+            "conventions": "Y: wheel on rail towards that rail's field side; Q with the "
+            "quasi-static load transfer of the lateral force at rail level; unloading "
+            "(Q0 − Q)/Q0; ΣY the rails' lateral force on the wheelset",
+        },
+    }
+
+
+def _sliding(series: np.ndarray, window: int) -> np.ndarray:
+    """Mean over each run of ``window`` samples (the 'valid' part)."""
+    if series.size < window:
+        return np.array([series.mean()])
+    c = np.cumsum(np.concatenate([[0.0], series]))
+    return (c[window:] - c[:-window]) / window

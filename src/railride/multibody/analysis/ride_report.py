@@ -1,0 +1,147 @@
+"""Files of a full-vehicle time-domain run: summary.json, timeseries.nc (NetCDF, with units),
+floor_acceleration.png, safety.png, wheelsets.png; and the table the command prints. The
+folder is staged and moved into place at the end: a failed run leaves nothing behind."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from rich.table import Table
+
+from railride.files import staged_folder, write_json
+from railride.multibody.analysis.ride import Ride
+
+FILES = (
+    "summary.json",
+    "timeseries.nc",
+    "floor_acceleration.png",
+    "safety.png",
+    "wheelsets.png",
+)
+
+
+def write(ride: Ride, out: Path) -> Path:
+    """Write the run's files into the folder ``out`` (replaced if railride wrote it)."""
+    with staged_folder(out) as staging:
+        write_json(staging / "summary.json", {**ride.summary, "files": list(FILES)})
+        dataset(ride).to_netcdf(staging / "timeseries.nc", engine="scipy")
+        _plots(ride, staging)
+    return Path(out)
+
+
+def dataset(ride: Ride) -> xr.Dataset:
+    """The records, labelled: time, wheelset, side, coordinate."""
+    d = ride.dynamics
+    dims2 = ("time", "wheelset", "side")
+    variables: dict[str, tuple] = {
+        name: (("time",), a, {"units": "m/s2", "long_name": f"{name} lateral acceleration"})
+        for name, a in ride.floor.items()
+    }
+    variables.update(
+        coordinates=(("time", "coordinate"), ride.coordinates, {"units": "m or rad"}),
+        lateral_on_rails=(
+            ("time", "wheelset"),
+            ride.lateral_on_rails,
+            {"units": "m", "long_name": "wheelset lateral displacement against its alignment"},
+        ),
+        Y=(dims2, ride.y, {"units": "N", "long_name": "wheel on rail, towards the field side"}),
+        Q=(dims2, ride.q, {"units": "N", "long_name": "wheel load"}),
+        sum_Y=(
+            ("time", "wheelset"),
+            ride.sum_y,
+            {"units": "N", "long_name": "rails' lateral force on the wheelset (+y left)"},
+        ),
+        alignment=(
+            ("time",),
+            ride.alignment,
+            {"units": "m", "long_name": "track alignment under the leading wheelset (+y left)"},
+        ),
+    )
+    speed = ride.scenario.speed_kmh / 3.6
+    return xr.Dataset(
+        variables,
+        coords={
+            "time": ("time", ride.time, {"units": "s"}),
+            "distance": ("time", speed * ride.time, {"units": "m", "long_name": "lead position"}),
+            "wheelset": ("wheelset", list(d.wheelsets)),
+            "side": ("side", ["left", "right"]),
+            "coordinate": ("coordinate", list(d.dofs)),
+        },
+        attrs={
+            "scenario": ride.scenario.name,
+            "vehicle": d.name,
+            "engine": ride.summary["engine"],
+            "speed_m_s": speed,
+            "axes": "x forward, y left, z up; distance 0 at the leading wheelset at t = 0",
+        },
+    )
+
+
+def table(ride: Ride) -> Table:
+    """Comfort per floor point and the safety peaks per wheelset."""
+    s = ride.summary
+    grid = Table(
+        title=f"{s['vehicle']['name']} at {s['speed_km_h']:g} km/h, "
+        f"{s['evaluated_s'][0]:g}–{s['evaluated_s'][1]:g} s"
+    )
+    for column in ("", "a_w Wd (m/s²)", "Sperling Wz", "Y/Q max", "ΣY max (kN)", "ΔQ/Q0 max"):
+        grid.add_column(column, justify="right")
+    for name, channel in s["comfort"]["channels"].items():
+        iso, wz = channel["iso2631_en12299"], channel["sperling"]
+        grid.add_row(name, f"{iso['a_w']:.3f}", f"{wz['integral']:.2f}", "", "", "")
+    for k, w in enumerate(s["safety"]["wheelsets"]):
+        wheels = s["safety"]["wheels"][2 * k : 2 * k + 2]
+        grid.add_row(
+            w["name"],
+            "",
+            "",
+            f"{max(x['Y_over_Q_max'] for x in wheels):.3f}",
+            f"{w['sum_Y_max_kN']:.1f}",
+            f"{max(x['unloading_max'] for x in wheels):.3f}",
+        )
+    return grid
+
+
+def _plots(ride: Ride, folder: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = ride.time
+    title = f"{ride.dynamics.name} at {ride.scenario.speed_kmh:g} km/h"
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, a in ride.floor.items():
+        ax.plot(t, a, lw=0.7, label=name)
+    ax.set(xlabel="time (s)", ylabel="floor lateral acceleration (m/s²)", title=title)
+    _save(fig, [ax], folder / "floor_acceleration.png")
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    distance = ride.scenario.speed_kmh / 3.6 * t
+    for w, name in enumerate(ride.dynamics.wheelsets):
+        top.plot(distance, np.max(ride.y[:, w] / ride.q[:, w], axis=1), lw=0.7, label=name)
+        bottom.plot(distance, ride.sum_y[:, w] / 1e3, lw=0.7, label=name)
+    top.set(ylabel="Y/Q, larger of the two wheels", title=title)
+    bottom.set(xlabel="distance (m)", ylabel="ΣY (kN, +left)")
+    _save(fig, [top, bottom], folder / "safety.png")
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for w, name in enumerate(ride.dynamics.wheelsets):
+        ax.plot(distance, ride.lateral_on_rails[:, w] * 1e3, lw=0.7, label=name)
+    ax.plot(distance, ride.alignment * 1e3, "k", lw=0.5, alpha=0.5, label="alignment (lead)")
+    ax.set(xlabel="distance (m)", ylabel="wheelset lateral on its rails (mm)", title=title)
+    _save(fig, [ax], folder / "wheelsets.png")
+
+
+def _save(fig, axes, path: Path) -> None:
+    """Grid on every axis, the first one's legend, and the PNG written and closed."""
+    import matplotlib.pyplot as plt
+
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
