@@ -1,7 +1,8 @@
 """The compiled right-hand side of the full vehicle and its fixed-step integrator.
 
-State x = (q, q̇, z): q the n free coordinates, z the piston displacements (m) of the
-dampers with series stiffness. M q̈ = −K q − C q̇ − K_r φ_w − C_r φ̇_w + F_contact + F_nl,
+State x = (q, q̇, z, s): q the n free coordinates, z the piston displacements (m) of the
+dampers with series stiffness (and of the air springs' orifice branches), s the forces (N)
+of the friction elements. M q̈ = −K q − C q̇ − K_r φ_w − C_r φ̇_w + F_contact + F_nl,
 with φ_w the wheelset rolls that rigid contact ties to each wheelset's lateral position on
 the rails, and the nonlinear elements acting along their kinematic rows D (elongation D·q).
 
@@ -21,6 +22,12 @@ Arguments (all arrays, SI):
 - ``track`` (2, ns): track alignment (m, left) and its slope along s, uniform from s0;
 - ``Db`` (nb, n), ``bx``, ``bf``: bump stop rows and their force table (|δ| → N);
 - ``Dd`` (nd, n), ``dmp`` (nd, 4): series dampers' rows and (k_series, c, v_blow-off, c_beyond);
+- ``Df`` (nf, n), ``fr`` (nf, 3): friction elements' rows and (stick stiffness k, sliding
+  force F, exponent m): a spring k in series with a Coulomb slider, its force s regularised
+  as Bouc–Wen hysteresis ṡ = k δ̇ (1 − |s/F|^m) while |s| grows, k δ̇ while it falls (m → ∞
+  is the exact stick–slip element; a force held below F never slides). The knee is resolved
+  while k|δ̇|·dt ≪ F/m; a coarser step is still stable (the growth never turns negative: s
+  passes F by at most k|δ̇|dt and stops there, and the force is clipped at ±F);
 - ``lateral_mass`` (n): the mass on each lateral coordinate (0 elsewhere), loaded by the
   curve's non-compensated acceleration V²κ − gθ; ``wheel`` (nw, 4) an output (below).
 
@@ -116,6 +123,8 @@ def derivative(
     bf,
     Dd,
     dmp,
+    Df,
+    fr,
     lateral_mass,
     wheel,
 ):
@@ -183,6 +192,15 @@ def derivative(
         dx[2 * n + d] = _piston_rate(force, dmp[d, 1], dmp[d, 2], dmp[d, 3])
         for j in range(n):
             f[j] -= Dd[d, j] * force
+    nd = Dd.shape[0]
+    for e in range(Df.shape[0]):
+        held = x[2 * n + nd + e]
+        rate = Df[e] @ v
+        grow = max(0.0, 1.0 - abs(held / fr[e, 1]) ** fr[e, 2]) if rate * held > 0.0 else 1.0
+        dx[2 * n + nd + e] = fr[e, 0] * rate * grow
+        force = min(max(held, -fr[e, 1]), fr[e, 1])
+        for j in range(n):
+            f[j] -= Df[e, j] * force
     for j in range(n):
         dx[j] = v[j]
         dx[n + j] = minv[j] * f[j]
@@ -193,13 +211,19 @@ def rk4(x0, dt, steps, every, *args):
     """Classical fourth-order Runge–Kutta, ``steps`` steps of ``dt`` (s) from x0 at t = 0, on
     derivative(t, x, dx, *args); the state every ``every`` steps, the first row x0:
     (steps // every + 1, x0.size)."""
+    return rk4_from(0.0, x0, dt, steps, every, *args)
+
+
+@njit(cache=True)
+def rk4_from(t0, x0, dt, steps, every, *args):
+    """``rk4`` from x0 at time t0 (s): a run continued in pieces."""
     m = x0.size
     out = np.empty((steps // every + 1, m))
     out[0] = x0
     x = x0.copy()
     k1, k2, k3, k4, tmp = np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     for step in range(steps):
-        t = step * dt
+        t = t0 + step * dt
         derivative(t, x, k1, *args)
         for j in range(m):
             tmp[j] = x[j] + 0.5 * dt * k1[j]
@@ -215,3 +239,18 @@ def rk4(x0, dt, steps, every, *args):
         if (step + 1) % every == 0:
             out[(step + 1) // every] = x
     return out
+
+
+@njit(cache=True)
+def evaluate(times, states, n, *args):
+    """At each (time, state) row: the n accelerations (s, n) and the wheel forces and loads
+    of ``derivative``'s ``wheel`` output (s, nw, 4)."""
+    wheel = args[-1]
+    acc = np.empty((times.size, n))
+    forces = np.empty((times.size, wheel.shape[0], 4))
+    dx = np.empty(states.shape[1])
+    for k in range(times.size):
+        derivative(times[k], states[k].copy(), dx, *args)
+        acc[k] = dx[n : 2 * n]
+        forces[k] = wheel
+    return acc, forces

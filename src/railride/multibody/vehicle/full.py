@@ -6,10 +6,13 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from railride.errors import InputError
+from railride.model.description import SIDES
 from railride.multibody.dynamics.system import Dynamics, build
 from railride.multibody.guidance.tables import from_profiles
-from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x
+from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x, secondary_load
 
 
 def shipped() -> list[str]:
@@ -18,25 +21,31 @@ def shipped() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load(name_or_path: str) -> Dynamics:
-    """The dynamics of a full-vehicle file (errors name the file and the key)."""
-    from railride.vehicles import load as load_vehicle
+def path_of(name_or_path: str) -> Path:
+    """The file of a shipped full vehicle, of a shipped vehicle, or the path given."""
     from railride.vehicles import resolve
     from railride.vehicles import shipped as shipped_vehicles
 
     if name_or_path in shipped():
-        path = Path(
+        return Path(
             str(resources.files("railride.multibody").joinpath("vehicles", f"{name_or_path}.toml"))
         )
-    elif name_or_path in shipped_vehicles():
-        path = resolve(name_or_path)
-    else:
-        path = Path(name_or_path)
-        if not path.exists():
-            raise InputError(
-                f"no such vehicle file, and not a shipped full vehicle (shipped: {', '.join(shipped())})",
-                source=name_or_path,
-            )
+    if name_or_path in shipped_vehicles():
+        return resolve(name_or_path)
+    path = Path(name_or_path)
+    if not path.exists():
+        raise InputError(
+            f"no such vehicle file, and not a shipped full vehicle (shipped: {', '.join(shipped())})",
+            source=name_or_path,
+        )
+    return path
+
+
+def load(name_or_path: str) -> Dynamics:
+    """The dynamics of a full-vehicle file (errors name the file and the key)."""
+    from railride.vehicles import load as load_vehicle
+
+    path = path_of(name_or_path)
     vehicle = load_vehicle(str(path))
     p = vehicle.parameters
     if not isinstance(p, FullVehicle):
@@ -75,5 +84,45 @@ def load(name_or_path: str) -> Dynamics:
             for j, xb in bogies
         ),
         damper=(d.series_stiffness, d.damping, d.blow_off_velocity, d.blow_off_damping),
+        series=_air_springs(p),
+        frictions=_frictions(p),
         wall=c.rail_lateral_stiffness,
+    )
+
+
+def _sides(p: FullVehicle, height: float):
+    """(j, side, point) of each secondary side, front bogie first."""
+    d = p.secondary.half_spacing
+    for j, xb in enumerate(bogie_x(p), 1):
+        for side, sign in SIDES:
+            yield j, side, (xb, sign * d, height)
+
+
+def _air_springs(p: FullVehicle):
+    """The orifice branches: the stiffness K2 in series with the orifice damping (no
+    blow-off), vertical at each secondary side."""
+    a = p.air_spring
+    if a is None:
+        return ()
+    k2, c = a.stiffness(secondary_load(p))[1], a.orifice_damping
+    return tuple(
+        (f"air_spring_{j}_{side}", f"bogie_{j}", "car_body", at, "z", (k2, c, np.inf, c))
+        for j, side, at in _sides(p, p.secondary.height)
+    )
+
+
+def _frictions(p: FullVehicle):
+    f = p.friction
+    if f is None:
+        return ()
+    return tuple(
+        (
+            f"friction_{j}_{side}",
+            f"bogie_{j}",
+            "car_body",
+            at,
+            f.axis,
+            (f.stick_stiffness, f.sliding_force),
+        )
+        for j, side, at in _sides(p, f.height)
     )
