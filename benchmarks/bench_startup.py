@@ -3,7 +3,8 @@ seed-001` as a user runs them (a fresh interpreter each), against the floor a ty
 CLI pays (`python -c "import typer, rich"`) and against importing every command module, as
 `railride.cli` did before the commands were registered lazily. Each figure is the best of
 RUNS runs: wall time, and the process's CPU time (user + system, steadier on a shared
-machine). Run:
+machine). A second floor is what a typer command that uses numpy cannot go below: typer
+converts every parameter through pydantic (``typer._adapters``), and numpy's import. Run:
 
     PYTHONPATH=src .venv/bin/python benchmarks/bench_startup.py
 """
@@ -23,6 +24,10 @@ EAGER = (
 )
 CASES = {
     'python -c "import typer, rich"': ["-c", "import typer, rich"],
+    # what any typer command with numpy pays: typer converts its parameters through pydantic
+    'python -c "import typer, rich, numpy; typer._adapters"': [
+        *("-c", "import typer, typer._adapters, rich.console, numpy"),
+    ],
     "railride --help": ["-m", "railride", "--help"],
     "railride curve --radius 400 --cant 90 --speed 115": [
         *("-m", "railride", "curve", "--radius", "400", "--cant", "90", "--speed", "115"),

@@ -8,7 +8,6 @@ import typer
 
 from railride.cli import app
 from railride.errors import InputError
-from railride.files import to_json
 from railride.track import quasistatic as qs
 
 
@@ -62,6 +61,8 @@ def curve(
         "max_speed_kmh": float(qs.kmh(qs.max_speed(k, D, deficiency_limit / 1e3, G))),
     }
     if as_json:
+        from railride.files import to_json  # pydantic's schemas: only for --json
+
         typer.echo(to_json(out, indent=2))
         return
     plane = "carbody" if tilt else "track-plane"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib import resources
+from importlib import import_module, resources
 from pathlib import Path
 from typing import Any
 
@@ -13,14 +13,21 @@ from pydantic import BaseModel, ConfigDict, Field
 from railride.errors import InputError
 from railride.files import read_toml, validate
 from railride.model.description import ModelDescription
-from railride.multibody.vehicle import layout as full_vehicle
-from railride.vehicles import tilting, two_bogie
 
-LAYOUTS: dict[str, tuple[type[BaseModel], Callable[[Any, str, str], ModelDescription]]] = {
-    "two-bogie-vertical": (two_bogie.TwoBogieVehicle, two_bogie.build),
-    "tilting-lateral": (tilting.TiltingVehicle, tilting.build),
-    "full-vehicle": (full_vehicle.FullVehicle, full_vehicle.build),
+# layout → (module, parameter schema, build function); a layout's module is imported only
+# when a file of that layout is read (start-up of `railride modes`)
+LAYOUTS = {
+    "two-bogie-vertical": ("railride.vehicles.two_bogie", "TwoBogieVehicle"),
+    "tilting-lateral": ("railride.vehicles.tilting", "TiltingVehicle"),
+    "full-vehicle": ("railride.multibody.vehicle.layout", "FullVehicle"),
 }
+
+
+def _layout(name: str) -> tuple[type[BaseModel], Callable[[Any, str, str], ModelDescription]]:
+    """The parameter schema and the build function of layout ``name``."""
+    module_name, schema = LAYOUTS[name]
+    module = import_module(module_name)
+    return getattr(module, schema), module.build
 
 
 class _Header(BaseModel):
@@ -86,7 +93,7 @@ def load(
             source=source,
             key="layout",
         )
-    schema, build = LAYOUTS[header.layout]
+    schema, build = _layout(header.layout)
     body = {k: v for k, v in data.items() if k not in _Header.model_fields}
     parameters = validate(schema, body, source)
     keys = set(_parameter_keys(parameters))
