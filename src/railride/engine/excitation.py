@@ -33,7 +33,8 @@ def lead_motion(speed: float, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]
     s : ndarray, shape (n_t,)
         Position s = V·t (m), s = 0 at t = 0.
     v : ndarray, shape (n_t,)
-        Speed (m/s), V everywhere.
+        Speed (m/s), V everywhere: a read-only view of one number (no memory per
+        sample: a batch of a thousand 10 s cases keeps only its positions).
 
     Examples
     --------
@@ -42,7 +43,7 @@ def lead_motion(speed: float, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]
     ([0.0, 15.0, 30.0], [30.0, 30.0, 30.0])
     """
     t = np.asarray(t, dtype=float)
-    return float(speed) * t, np.full(t.shape, float(speed))
+    return float(speed) * t, np.broadcast_to(float(speed), t.shape)
 
 
 def lead_motion_profile(
@@ -187,19 +188,96 @@ def rail_inputs(
     >>> print(round(float(u[0, 0].max()), 4))  # the bump's height H under the first wheel
     0.03
     """
-    left = np.array([c.rail == "left" for c in model.inputs])[None, :, None]
-    w, wdot = system.columns("w"), system.columns("wdot")
-    n_t = np.asarray(motions[0][0]).size
-    n_kept = _samples_needed(model, profile, motions, n_t)
-    lead_s = np.array([np.asarray(m[0])[:n_kept] for m in motions])  # (cases, samples)
-    lead_v = np.array([np.asarray(m[1])[:n_kept] for m in motions])
-    s = wheel_positions(model, lead_s)  # (cases, inputs, samples)
-    z_left, z_right = profile.vertical(s)
-    dz_left, dz_right = profile.vertical_slope(s)
-    u = np.zeros((len(motions), len(system.inputs), n_kept))
-    u[:, w] = np.where(left, z_left, z_right)
-    u[:, wdot] = lead_v[:, None, :] * np.where(left, dz_left, dz_right)
-    return u
+    records = RailInputs(model, system, profile, motions)
+    return records.block(0, records.shape[2])
+
+
+class RailInputs:
+    """The input records of `rail_inputs`, computed one block of samples at a time.
+
+    `simulate` takes this in place of the records and asks for a block of samples at a
+    time, so the records of a large batch (and the wheel positions and profile values
+    they are made of) never exist whole: the peak memory is the outputs'. Each block
+    equals the same samples of `rail_inputs` exactly (every step is per sample).
+
+    Parameters
+    ----------
+    model, system, profile, motions
+        As for `rail_inputs`.
+
+    Attributes
+    ----------
+    shape : tuple of int
+        (n_cases, n_inputs, n_kept), n_kept as for `rail_inputs`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from railride.model.outputs import Output
+    >>> from railride.engine import discretize, simulate, state_space
+    >>> from railride.track import CosineBump
+    >>> from railride.vehicles import load
+    >>> from railride.model.assembly import assemble
+    >>> model = assemble(load("seed-001").description)
+    >>> system = state_space(model, [Output("a", "acceleration", "car_body")])
+    >>> t = np.arange(3001) * 1e-3
+    >>> motions = [lead_motion(v, t) for v in (15.0, 30.0)]
+    >>> records = RailInputs(model, system, CosineBump(0.03, 1.0), motions)
+    >>> records.shape
+    (2, 20, 1055)
+    >>> whole = rail_inputs(model, system, CosineBump(0.03, 1.0), motions)
+    >>> bool(np.array_equal(records.block(100, 200), whole[:, :, 100:200]))
+    True
+    >>> discrete = discretize(system, 1e-3)
+    >>> y = simulate(discrete, records, n_samples=t.size)
+    >>> bool(np.allclose(y, simulate(discrete, whole, n_samples=t.size), rtol=0, atol=1e-12))
+    True
+    """
+
+    def __init__(
+        self,
+        model: LinearModel,
+        system: StateSpace,
+        profile: RailProfile,
+        motions: Sequence[tuple[npt.ArrayLike, npt.ArrayLike]],
+    ):
+        self._profile = profile
+        # channels at the same x (the two wheels of a wheelset) see the profile at one s:
+        # it is evaluated once per distinct offset behind the leading wheelset
+        x = np.array([c.x for c in model.inputs])
+        self._offsets, where = np.unique(x.max() - x, return_inverse=True)
+        left = np.array([c.rail == "left" for c in model.inputs])
+        w, wdot = system.columns("w"), system.columns("wdot")
+        self._rails = [(w[side], wdot[side], where[side]) for side in (left, ~left)]
+        self._motions = [
+            (np.asarray(s, dtype=float), np.asarray(v, dtype=float)) for s, v in motions
+        ]
+        n_kept = _samples_needed(model, profile, motions, self._motions[0][0].size)
+        self.shape = (len(self._motions), len(system.inputs), n_kept)
+
+    def block(self, start: int, stop: int) -> np.ndarray:
+        """Samples ``start`` … ``stop − 1`` of every record.
+
+        Parameters
+        ----------
+        start, stop : int
+            The block, 0 ≤ start ≤ stop ≤ n_kept.
+
+        Returns
+        -------
+        ndarray, shape (n_cases, n_inputs, stop − start)
+            u in the order of ``system.inputs`` (m, m/s; forces zero).
+        """
+        stop = min(stop, self.shape[2])
+        lead_s = np.array([s[start:stop] for s, _ in self._motions])  # (cases, samples)
+        lead_v = np.array([v[start:stop] for _, v in self._motions])
+        s = lead_s[:, None, :] - self._offsets[:, None]  # (cases, offsets, samples)
+        z, dz = self._profile.vertical(s), self._profile.vertical_slope(s)
+        u = np.zeros((self.shape[0], self.shape[1], lead_s.shape[1]))
+        for rail, (w, wdot, offset) in enumerate(self._rails):  # 0: left, 1: right
+            u[:, w] = z[rail][:, offset]
+            u[:, wdot] = lead_v[:, None, :] * dz[rail][:, offset]
+        return u
 
 
 def _samples_needed(

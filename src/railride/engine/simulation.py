@@ -9,7 +9,10 @@ first-order recursive filters (one per mode, over all cases and samples at once)
 
 from __future__ import annotations
 
+from typing import Protocol, runtime_checkable
+
 import numpy as np
+import numpy.typing as npt
 from scipy.signal import lfilter
 
 from railride.engine.blas import single_thread
@@ -17,7 +20,8 @@ from railride.engine.discretize import DiscreteModel
 from railride.jit import COMPILED, njit
 
 MODAL_CONDITION_LIMIT = 1e8  # above this cond(V), the modal path loses digits: recur instead
-CHUNK_BYTES = 64 * 2**20  # bound on the modal work array per chunk of cases
+CHUNK_BYTES = 64 * 2**20  # bound on the modal work array of a block of samples
+BLOCK_BYTES = 4 * 2**20  # bound on a block of input samples asked of an InputBlocks
 # One recursive filter per mode beats a time loop over all (cases × modes) below this size
 # (measured: about 20 ns per filtered sample against about 4 µs per loop step).
 FILTER_PER_MODE_LIMIT = 200
@@ -184,28 +188,67 @@ def simulate(
 
 
 def _simulate(
-    model: DiscreteModel, u: np.ndarray, x0: np.ndarray | None, method: str, n_samples: int | None
+    model: DiscreteModel,
+    u: npt.ArrayLike | InputBlocks,
+    x0: np.ndarray | None,
+    method: str,
+    n_samples: int | None,
 ) -> np.ndarray:
-    u = np.asarray(u, dtype=float)
-    batch = u.shape[:-2]
-    n_in, n_u = u.shape[-2:]
-    n_t = n_u if n_samples is None else int(n_samples)
-    if n_t < n_u:
-        raise ValueError(f"n_samples ({n_t}) is shorter than the input records ({n_u})")
-    u2 = u.reshape(-1, n_in, n_u)
-    x_start = np.zeros(model.n_states) if x0 is None else np.asarray(x0, dtype=float)
-    x_start = np.broadcast_to(x_start, batch + (model.n_states,)).reshape(-1, model.n_states)
-    xi0 = model.shifted(x_start, u2[:, :, 0])
     if method not in ("auto", "modal", "recurrence"):
         raise ValueError(f"unknown method {method!r}; expected auto, modal or recurrence")
+    if isinstance(u, InputBlocks):
+        records, batch, n_given = u, u.shape[:1], u.shape[2]
+    else:
+        u = np.asarray(u, dtype=float)
+        batch, n_given = u.shape[:-2], u.shape[-1]
+        records = _Records(u.reshape((-1,) + u.shape[-2:]))
+    n_u = records.shape[2]  # past it the inputs are zero
+    n_t = n_given if n_samples is None else int(n_samples)
+    if n_t < n_given:
+        raise ValueError(f"n_samples ({n_t}) is shorter than the input records ({n_given})")
+    x_start = np.zeros(model.n_states) if x0 is None else np.asarray(x0, dtype=float)
+    x_start = np.broadcast_to(x_start, batch + (model.n_states,)).reshape(-1, model.n_states)
+    xi0 = model.shifted(x_start, records.block(0, 1)[:, :, 0])
     modal = _modal(model) if method != "recurrence" else None
     if method == "modal" and modal is None:
         raise ValueError("the modal form of this model is ill-conditioned; use recurrence")
     if modal:
-        y = _simulate_modal(model, modal, u2, xi0, n_t)
+        y = _simulate_modal(model, modal, records, xi0, n_t)
     else:
-        y = _recur(model, np.pad(u2, ((0, 0), (0, 0), (0, n_t - n_u))), xi0)[0]
+        y = _recur(model, np.pad(records.block(0, n_u), ((0, 0), (0, 0), (0, n_t - n_u))), xi0)[0]
     return y.reshape(batch + y.shape[1:])
+
+
+@runtime_checkable
+class InputBlocks(Protocol):
+    """Input records that `simulate` asks for one block of samples at a time, so that the
+    records of a large batch never exist whole (`engine.excitation.RailInputs`).
+
+    Attributes
+    ----------
+    shape : tuple of int
+        (n_cases, n_inputs, n_u): the records' extent; the inputs after n_u are zero.
+    """
+
+    shape: tuple[int, int, int]
+
+    def block(self, start: int, stop: int) -> np.ndarray:
+        """Samples ``start`` … ``stop − 1`` of every record: shape (n_cases, n_inputs,
+        stop − start)."""
+        ...
+
+
+class _Records:
+    """Whole records as `InputBlocks`, cut after their last non-zero sample (the free
+    response from there is evaluated in closed form)."""
+
+    def __init__(self, u: np.ndarray):
+        loaded = np.flatnonzero(np.any(u != 0.0, axis=(0, 1)))
+        self.u = u
+        self.shape = (u.shape[0], u.shape[1], int(loaded[-1]) + 1 if loaded.size else 0)
+
+    def block(self, start: int, stop: int) -> np.ndarray:
+        return self.u[:, :, start:stop]
 
 
 def _recur(model: DiscreteModel, u: np.ndarray, xi0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -232,6 +275,10 @@ class _Modal:
         self.G = Vinv[keep] @ model.Gamma
         self.C = (model.C @ V[:, keep]) * weight
         self.D = model.D
+        # the compiled loop's operands: real and imaginary parts, G transposed
+        self.mu_re, self.mu_im = self.mu.real.copy(), self.mu.imag.copy()
+        self.G_re, self.G_im = self.G.real.T.copy(), self.G.imag.T.copy()
+        self.C_re, self.C_im = self.C.real.copy(), self.C.imag.copy()
         self._powers = np.zeros((2 * self.mu.size, 0))
         self._free_calls = 0  # free responses computed: from the second on, powers are kept
 
@@ -254,19 +301,24 @@ class _Modal:
             self._powers = p
         return self._powers[:, :n]
 
-    def free_response(self, weights: np.ndarray, n: int) -> np.ndarray:
-        """Re Σ_i weights[:, i]·μ_i^j for j = 0 … n−1: (rows, n). Few rows in a model's
-        first run: mode by mode over each mode's life; many rows, or a model run again (its
-        discretisation is kept, `engine.discretize`; powers up to POWERS_BYTES): one
-        product with the cached powers."""
+    def free_response(self, weights: np.ndarray, out: np.ndarray) -> None:
+        """out[:, j] = Re Σ_i weights[:, i]·μ_i^j for j = 0 … n−1 (``out``: rows × n, a
+        view written in place). Few rows in a model's first run: mode by mode over each
+        mode's life; many rows, or a model run again (its discretisation is kept,
+        `engine.discretize`; powers up to POWERS_BYTES): products with the cached powers,
+        a chunk of rows at a time (no second array of the output's size)."""
+        n = out.shape[1]
         self._free_calls += 1
         kept = self._free_calls > 1 and 16 * self.mu.size * n <= POWERS_BYTES
         if weights.shape[0] > FREE_ROWS_DIRECT or kept:
-            return np.hstack([weights.real, -weights.imag]) @ self.powers(n)
-        out = np.zeros((weights.shape[0], n))
+            stacked, powers = np.hstack([weights.real, -weights.imag]), self.powers(n)
+            rows = max(1, int(CHUNK_BYTES // max(1, 8 * n)))
+            for start in range(0, out.shape[0], rows):
+                out[start : start + rows] = stacked[start : start + rows] @ powers
+            return
+        out[:] = 0.0
         for i, (mu_i, life) in enumerate(zip(self.mu, self.lives(n), strict=True)):
             out[:, :life] += (weights[:, i, None] * np.exp(np.log(mu_i) * np.arange(life))).real
-        return out
 
 
 def _modal(model: DiscreteModel) -> _Modal | None:
@@ -280,91 +332,106 @@ def _modal(model: DiscreteModel) -> _Modal | None:
 
 
 def _simulate_modal(
-    model: DiscreteModel, m: _Modal, u: np.ndarray, xi0: np.ndarray, n_t: int
+    model: DiscreteModel, m: _Modal, records: InputBlocks, xi0: np.ndarray, n_t: int
 ) -> np.ndarray:
-    n_cases = u.shape[0]
-    active = np.flatnonzero(np.any(u != 0.0, axis=(0, 1)))
-    n_forced = int(active[-1]) + 1 if active.size else 0
-    y = np.empty((n_cases, m.C.shape[0], n_t))
+    """Forced stretch block by block of samples (the inputs asked for per block, the modal
+    state carried over), then the free response in closed form."""
+    n_cases, n_in, n_forced = records.shape
+    n_out = m.C.shape[0]
+    y = np.empty((n_cases, n_out, n_t))
     eta = (xi0 @ m.to_modal.T).astype(complex)  # real when every mode is real
-    chunk = max(1, int(CHUNK_BYTES // max(1, m.mu.size * n_forced * 16)))
-    for start in range(0, n_cases if n_forced else 0, chunk):
-        part = slice(start, start + chunk)
-        y[part, :, :n_forced], eta[part] = _forced(m, u[part, :, :n_forced], eta[part])
+    width = max(n_in, m.mu.size)
+    if isinstance(records, _Records):  # whole records: the block bounds only the work arrays
+        block = max(1, int(CHUNK_BYTES // max(1, n_cases * width * 16)))
+    else:
+        block = max(1, int(BLOCK_BYTES // max(1, n_cases * n_in * 8)))
+    for start in range(0, n_forced, block):
+        stop = min(start + block, n_forced)
+        y[:, :, start:stop], eta = _forced(m, records.block(start, stop), eta)
     if n_forced < n_t:
+        rows = y.reshape(n_cases * n_out, n_t)[:, n_forced:]
         weights = (m.C[None, :, :] * eta[:, None, :]).reshape(-1, m.mu.size)  # Re(c η μ^j)
-        free = m.free_response(weights, n_t - n_forced)
-        y[:, :, n_forced:] = free.reshape(n_cases, m.C.shape[0], -1)
+        m.free_response(weights, rows)
     return y
 
 
 def _forced(m: _Modal, u: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Modal recurrence η[k+1] = μ η[k] + G u[k] over a stretch with inputs."""
+    """Modal recurrence η[k+1] = μ η[k] + G u[k] and outputs y[k] = Re(C η[k]) + D u[k]
+    over a block of samples with inputs: (outputs (cases, outputs, samples), final η)."""
     n_cases, _, n_t = u.shape
     if n_cases * m.mu.size <= FILTER_PER_MODE_LIMIT:
         # (cases, modes, samples); complex @ real would cast u and skip BLAS: 20× slower
         drive = (m.G.real @ u) + 1j * (m.G.imag @ u)
+        eta = eta.copy()
         for i, mu_i in enumerate(m.mu):
             drive[:, i, :], zf = lfilter(
                 [0.0, 1.0], [1.0, -mu_i], drive[:, i, :], axis=-1, zi=eta[:, i, None]
             )
             eta[:, i] = zf[:, 0]
-        states = drive
-    else:  # one time loop over all cases and modes at once
-        flat = np.transpose(u, (2, 0, 1)).reshape(n_t * n_cases, -1)
-        loaded = np.flatnonzero(np.any(flat != 0.0, axis=1))  # discrete defects: few rows
-        eta = eta.copy()
-        if COMPILED:  # drive, recurrence and output product in one pass: no per-mode records
-            y = np.empty((n_t, n_cases, m.C.shape[0]))
-            _recur_outputs(m.mu, eta, u, m.G, m.C.real.copy(), m.C.imag.copy(), y)
-            y = y.reshape(n_t * n_cases, -1)
-        else:  # products as 2-D matrix products around a loop of whole-array steps
-            drive = np.zeros((n_t * n_cases, m.mu.size), complex)
-            drive[loaded] = flat[loaded] @ m.G.real.T + 1j * (flat[loaded] @ m.G.imag.T)
-            drive = drive.reshape(n_t, n_cases, -1)
-            states = np.empty_like(drive)
-            for k in range(n_t):
-                states[k] = eta
-                eta *= m.mu
-                eta += drive[k]
-            modal_part = states.reshape(n_t * n_cases, -1)
-            y = modal_part.real @ m.C.real.T - modal_part.imag @ m.C.imag.T
-        y[loaded] += flat[loaded] @ m.D.T
-        return np.transpose(y.reshape(n_t, n_cases, -1), (1, 2, 0)), eta
-    y = (m.C.real @ states.real - m.C.imag @ states.imag) + m.D @ u
-    return y, eta
+        return (m.C.real @ drive.real - m.C.imag @ drive.imag) + m.D @ u, eta
+    if COMPILED:  # one pass per case: drive, recurrence and output product, no work arrays
+        y = np.empty((n_cases, m.C.shape[0], n_t))
+        eta_re, eta_im = eta.real.copy(), eta.imag.copy()
+        _recur_outputs(m.mu_re, m.mu_im, eta_re, eta_im, u, m.G_re, m.G_im, m.C_re, m.C_im, m.D, y)
+        return y, eta_re + 1j * eta_im
+    # the numpy route: 2-D matrix products around a loop of whole-array steps
+    flat = np.transpose(u, (2, 0, 1)).reshape(n_t * n_cases, -1)
+    loaded = np.flatnonzero(np.any(flat != 0.0, axis=1))  # discrete defects: few rows
+    drive = np.zeros((n_t * n_cases, m.mu.size), complex)
+    drive[loaded] = flat[loaded] @ m.G.real.T + 1j * (flat[loaded] @ m.G.imag.T)
+    drive = drive.reshape(n_t, n_cases, -1)
+    states = np.empty_like(drive)
+    eta = eta.copy()
+    for k in range(n_t):
+        states[k] = eta
+        eta *= m.mu
+        eta += drive[k]
+    modal_part = states.reshape(n_t * n_cases, -1)
+    y = modal_part.real @ m.C.real.T - modal_part.imag @ m.C.imag.T
+    y[loaded] += flat[loaded] @ m.D.T
+    return np.transpose(y.reshape(n_t, n_cases, -1), (1, 2, 0)), eta
 
 
 @njit(cache=True)
 def _recur_outputs(
-    mu: np.ndarray,
-    eta: np.ndarray,
+    mu_re: np.ndarray,
+    mu_im: np.ndarray,
+    eta_re: np.ndarray,
+    eta_im: np.ndarray,
     u: np.ndarray,
-    G: np.ndarray,
-    Cr: np.ndarray,
-    Ci: np.ndarray,
+    G_re: np.ndarray,
+    G_im: np.ndarray,
+    C_re: np.ndarray,
+    C_im: np.ndarray,
+    D: np.ndarray,
     y: np.ndarray,
 ) -> None:
-    """The modal recurrence with its drive and output product, in place: for each sample k
-    and case c, y[k, c] = Re(C η[c]), then η[c] = μ η[c] + G u[c, :, k] (``u``: cases,
-    inputs, samples; the product skipped where the inputs are zero)."""
+    """The modal recurrence with its drive and output product, in real arithmetic, case by
+    case: y[c, :, k] = Re(C η) + D u[c, :, k], then η = μ η + G u[c, :, k]; η (``eta_re``,
+    ``eta_im``: cases × modes) is updated in place. ``G_re``, ``G_im``: inputs × modes
+    (G transposed); an input that is zero at a sample costs nothing."""
     n_cases, n_in, n_t = u.shape
-    n_modes = mu.size
-    for k in range(n_t):
-        for c in range(n_cases):
-            for o in range(Cr.shape[0]):
+    n_modes, n_out = mu_re.size, C_re.shape[0]
+    re, im = np.empty(n_modes), np.empty(n_modes)
+    for c in range(n_cases):
+        re[:], im[:] = eta_re[c], eta_im[c]
+        for k in range(n_t):
+            for o in range(n_out):
                 total = 0.0
                 for i in range(n_modes):
-                    total += Cr[o, i] * eta[c, i].real - Ci[o, i] * eta[c, i].imag
-                y[k, c, o] = total
-            loaded = False
-            for j in range(n_in):
-                if u[c, j, k] != 0.0:
-                    loaded = True
-                    break
+                    total += C_re[o, i] * re[i] - C_im[o, i] * im[i]
+                for j in range(n_in):
+                    if u[c, j, k] != 0.0:
+                        total += D[o, j] * u[c, j, k]
+                y[c, o, k] = total
             for i in range(n_modes):
-                step = mu[i] * eta[c, i]
-                if loaded:
-                    for j in range(n_in):
-                        step += G[i, j] * u[c, j, k]
-                eta[c, i] = step
+                r = mu_re[i] * re[i] - mu_im[i] * im[i]
+                im[i] = mu_re[i] * im[i] + mu_im[i] * re[i]
+                re[i] = r
+            for j in range(n_in):
+                value = u[c, j, k]
+                if value != 0.0:
+                    for i in range(n_modes):
+                        re[i] += G_re[j, i] * value
+                        im[i] += G_im[j, i] * value
+        eta_re[c], eta_im[c] = re, im

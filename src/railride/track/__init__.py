@@ -32,7 +32,27 @@ _MODULES = {
 }
 _HOME = {name: module for module, names in _MODULES.items() for name in names}
 
-__all__ = sorted(_HOME)
+__all__ = [
+    "CosineBump",
+    "Dip",
+    "Joint",
+    "Line",
+    "MeasuredProfile",
+    "ProfileSum",
+    "RailProfile",
+    "ZeroProfile",
+    "arc",
+    "read_line",
+    "read_railml",
+    "resolve_line",
+    "shipped_lines",
+    "straight",
+    "synthesise",
+    "transition",
+    "write_line",
+    "write_railml2",
+    "write_railml3",
+]
 
 
 def __getattr__(name: str) -> Any:

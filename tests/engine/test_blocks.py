@@ -1,0 +1,87 @@
+"""Rail inputs per block of samples (issue 24.3): every block equals the same samples of the
+whole records exactly, and a run fed block by block equals the run on the whole records; the
+fused compiled loop equals the reference modal recurrence (the numpy route: the same modal
+arithmetic as whole-array BLAS products) to 1e-12 of each channel's peak, and the plain
+recurrence of Φ to what the modal basis's conditioning allows (2e-11 here: 1e-10)."""
+
+import numpy as np
+import pytest
+
+import railride.engine.simulation as simulation
+from railride.engine import discretize, simulate, state_space
+from railride.engine.excitation import RailInputs, lead_motion, lead_motion_profile, rail_inputs
+from railride.model.assembly import assemble
+from railride.model.outputs import Output
+from railride.track import CosineBump, ProfileSum, synthesise
+from railride.vehicles import load
+
+T = np.arange(3001) * 1e-3
+
+
+@pytest.fixture(scope="module")
+def car():
+    model = assemble(load("seed-001").description)
+    outputs = [Output("a", "acceleration", "car_body"), Output("z", "displacement", "car_body")]
+    return model, state_space(model, outputs, forces=False)
+
+
+def rough():
+    """A random profile (no extent: the records run to the end) plus a bump at 20 m."""
+    bumps = CosineBump(0.01, 2.0, start=20.0)
+    return ProfileSum(synthesise("fra", 5, 320.0, start=-20.0, seed=3), bumps)
+
+
+@pytest.mark.parametrize("profile", [CosineBump(0.03, 1.0), rough()], ids=["bump", "rough"])
+def test_every_block_equals_the_whole_records_exactly(car, profile):
+    model, system = car
+    motions = [lead_motion(v, T) for v in (12.0, 33.0, 61.0)]
+    distance = np.array([0.0, 200.0])
+    motions.append(lead_motion_profile(distance, np.array([20.0, 40.0]), T))
+    whole = rail_inputs(model, system, profile, motions)
+    records = RailInputs(model, system, profile, motions)
+    assert records.shape == whole.shape
+    assert np.any(whole != 0.0)
+    edges = [0, 1, 7, 500, 501, 1400, records.shape[2]]
+    blocks = [records.block(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    np.testing.assert_array_equal(np.concatenate(blocks, axis=2), whole)
+
+
+def test_the_bump_records_stop_where_the_last_wheel_has_passed(car):
+    model, system = car
+    records = RailInputs(model, system, CosineBump(0.03, 1.0), [lead_motion(30.0, T)])
+    # the last wheel, 14.8 m behind the first, leaves the 1 m bump at s_lead = 15.8 m
+    assert records.shape[2] == int(np.floor(15.8 / 30.0 / 1e-3)) + 2
+
+
+@pytest.mark.parametrize("profile", [CosineBump(0.03, 1.0), rough()], ids=["bump", "rough"])
+def test_a_run_fed_by_blocks_equals_the_whole_record_run(car, profile, monkeypatch):
+    model, system = car
+    discrete = discretize(system, 1e-3)
+    motions = [lead_motion(v, T) for v in np.linspace(15.0, 60.0, 16)]  # the compiled loop
+    whole = rail_inputs(model, system, profile, motions)
+    assert whole.shape[0] * discrete.n_states // 2 > simulation.FILTER_PER_MODE_LIMIT
+    together = simulate(discrete, whole, n_samples=T.size)
+    monkeypatch.setattr(simulation, "BLOCK_BYTES", 16 * len(system.inputs) * 8 * 37)
+    by_blocks = simulate(discrete, RailInputs(model, system, profile, motions), n_samples=T.size)
+    scale = np.abs(together).max(axis=(0, 2), keepdims=True)  # per output channel
+    assert np.all(np.abs(by_blocks - together) <= 1e-12 * scale)
+    reference = simulate(discrete, whole, n_samples=T.size, method="recurrence")
+    assert np.all(np.abs(by_blocks - reference) <= 1e-10 * scale)
+
+
+def test_the_fused_loop_equals_the_reference_modal_recurrence(car, monkeypatch):
+    """Random inputs on every channel (no zero skipped), from a random initial state."""
+    model, system = car
+    discrete = discretize(system, 1e-3)
+    rng = np.random.default_rng(7)
+    u = rng.normal(0.0, 1e-3, (20, len(system.inputs), 800))
+    x0 = rng.normal(0.0, 1e-3, (20, discrete.n_states))
+    assert simulation.COMPILED and 20 * discrete.n_states // 2 > simulation.FILTER_PER_MODE_LIMIT
+    fused = simulate(discrete, u, x0=x0, n_samples=1200)
+    recurrence = simulate(discrete, u, x0=x0, n_samples=1200, method="recurrence")
+    monkeypatch.setattr(simulation, "COMPILED", False)
+    reference = simulate(discrete, u, x0=x0, n_samples=1200)
+    scale = np.abs(reference).max(axis=(0, 2), keepdims=True)
+    assert np.all(np.abs(fused - reference) <= 1e-12 * scale)
+    assert np.all(np.abs(fused - recurrence) <= 1e-10 * scale)
+    assert np.all(np.abs(fused[:, :, 800:]) > 0.0)  # the free response after is in the check
