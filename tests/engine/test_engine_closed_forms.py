@@ -144,9 +144,8 @@ def test_held_force_step_and_release_match_superposition(method):
 
 
 def test_many_cases_take_every_path_and_scale_linearly():
-    # 6 cases (> FREE_ROWS_DIRECT rows: the free response by cached powers) and 250 cases
-    # (> FILTER_PER_MODE_LIMIT: the forced stretch by one time loop): each case is its
-    # amplitude times the superposition above
+    # 6 cases (one filter per mode) and 250 cases (> FILTER_PER_MODE_LIMIT: the forced
+    # stretch by the time loop): each case is its amplitude times the superposition above
     dt, n_on, n = 0.01, 40, 300
     model = discretize(oscillator(), dt)
     t = np.arange(n) * dt
@@ -157,7 +156,6 @@ def test_many_cases_take_every_path_and_scale_linearly():
         y = simulate(model, u, n_samples=n)
         assert y.shape == (cases, 1, n)
         np.testing.assert_allclose(y[:, 0], amplitude[:, None] * unit[None], rtol=0, atol=1e-11)
-        assert cases * 1 > engine_simulation.FREE_ROWS_DIRECT
 
 
 def test_small_chunks_give_the_same_answer(monkeypatch):
@@ -165,7 +163,9 @@ def test_small_chunks_give_the_same_answer(monkeypatch):
     model = discretize(oscillator(), dt)
     u = np.linspace(0.5, 1.5, 7)[:, None, None] * np.ones((7, 1, n_on))
     whole = simulate(model, u, n_samples=n)
-    monkeypatch.setattr(engine_simulation, "CHUNK_BYTES", 1)
+    monkeypatch.setattr(engine_simulation, "CHUNK_BYTES", 1)  # one row at a time
+    monkeypatch.setattr(engine_simulation, "POWERS_BYTES", 16 * 7)  # 7 samples of powers
+    monkeypatch.setattr(engine_simulation, "POWER_STEP", 3)  # μ^j as μ^(3a)·μ^b
     fresh = discretize(oscillator(), dt)
     np.testing.assert_allclose(simulate(fresh, u, n_samples=n), whole, rtol=0, atol=1e-13)
 

@@ -19,15 +19,15 @@ from railride.engine.blas import single_thread
 from railride.engine.discretize import DiscreteModel
 from railride.jit import COMPILED, njit
 
-MODAL_CONDITION_LIMIT = 1e8  # above this cond(V), the modal path loses digits: recur instead
+MODAL_CONDITION_LIMIT = 1e8  # above this cond₁(V), the modal path loses digits: recur instead
 CHUNK_BYTES = 64 * 2**20  # bound on the modal work array of a block of samples
 BLOCK_BYTES = 4 * 2**20  # bound on a block of input samples asked of an InputBlocks
 # One recursive filter per mode beats a time loop over all (cases × modes) below this size
 # (measured: about 20 ns per filtered sample against about 4 µs per loop step).
 FILTER_PER_MODE_LIMIT = 200
 FREE_RESPONSE_FLOOR = 1e-18  # relative size below which a decaying mode is dropped
-FREE_ROWS_DIRECT = 4  # up to this many (case, output) rows the free response skips the powers
-POWERS_BYTES = 64 * 2**20  # a model run again keeps its powers of μ up to this size
+POWER_STEP = 256  # powers of μ as μ^(a·POWER_STEP)·μ^b: two short tables of exponentials
+POWERS_BYTES = 64 * 2**20  # a model keeps its powers of μ up to this size
 
 
 class Simulation:
@@ -266,8 +266,7 @@ def _recur(model: DiscreteModel, u: np.ndarray, xi0: np.ndarray) -> tuple[np.nda
 class _Modal:
     """Modal form of Φ = V diag(μ) V⁻¹, one mode of each conjugate pair (weighted 2)."""
 
-    def __init__(self, model: DiscreteModel, mu: np.ndarray, V: np.ndarray):
-        Vinv = np.linalg.inv(V)
+    def __init__(self, model: DiscreteModel, mu: np.ndarray, V: np.ndarray, Vinv: np.ndarray):
         keep = mu.imag >= 0.0
         weight = np.where(mu[keep].imag > 0.0, 2.0, 1.0)
         self.mu = mu[keep]
@@ -279,8 +278,7 @@ class _Modal:
         self.mu_re, self.mu_im = self.mu.real.copy(), self.mu.imag.copy()
         self.G_re, self.G_im = self.G.real.T.copy(), self.G.imag.T.copy()
         self.C_re, self.C_im = self.C.real.copy(), self.C.imag.copy()
-        self._powers = np.zeros((2 * self.mu.size, 0))
-        self._free_calls = 0  # free responses computed: from the second on, powers are kept
+        self._powers = np.zeros((2 * self.mu.size, 0))  # kept for the longest free response
 
     def lives(self, n: int) -> np.ndarray:
         """Samples until |μ_i|^j < FREE_RESPONSE_FLOOR (at most n): after that a mode's
@@ -290,42 +288,50 @@ class _Modal:
             life = np.where(magnitude < 1.0, np.log(FREE_RESPONSE_FLOOR) / np.log(magnitude), n)
         return np.minimum(np.ceil(life), n).astype(int)
 
-    def powers(self, n: int) -> np.ndarray:
-        """[Re μ_i^j; Im μ_i^j] for j = 0 … n−1, (2·modes, n), cached for the longest n;
-        zero past each mode's life."""
-        if self._powers.shape[1] < n:
-            p = np.zeros((2 * self.mu.size, n))
-            for i, (mu_i, life) in enumerate(zip(self.mu, self.lives(n), strict=True)):
-                power = np.exp(np.log(mu_i) * np.arange(life))
-                p[i, :life], p[self.mu.size + i, :life] = power.real, power.imag
-            self._powers = p
-        return self._powers[:, :n]
+    def powers(self, start: int, stop: int) -> np.ndarray:
+        """[Re μ_i^j; Im μ_i^j] for j = start … stop−1, (2·modes, stop − start); zero past
+        each mode's life. Each power is μ_i^a·μ_i^b with a a multiple of POWER_STEP and
+        b < POWER_STEP: two short tables of exponentials and one product per entry."""
+        n = stop - start
+        log_mu = np.log(self.mu)[:, None]
+        head = np.exp(log_mu * np.arange(min(POWER_STEP, n)))
+        starts = np.exp(log_mu * np.arange(start, stop, POWER_STEP))
+        p = (starts[:, :, None] * head[:, None, :]).reshape(self.mu.size, -1)[:, :n]
+        p[np.arange(start, stop)[None, :] >= self.lives(stop)[:, None]] = 0.0
+        return np.vstack([p.real, p.imag])
 
     def free_response(self, weights: np.ndarray, out: np.ndarray) -> None:
         """out[:, j] = Re Σ_i weights[:, i]·μ_i^j for j = 0 … n−1 (``out``: rows × n, a
-        view written in place). Few rows in a model's first run: mode by mode over each
-        mode's life; many rows, or a model run again (its discretisation is kept,
-        `engine.discretize`; powers up to POWERS_BYTES): products with the cached powers,
-        a chunk of rows at a time (no second array of the output's size)."""
+        view written in place): products with the powers of μ, a block of samples and a
+        chunk of rows at a time (no second array of the output's size). The powers of a
+        model's longest free response are kept, up to POWERS_BYTES (a model run again:
+        its discretisation is kept, `engine.discretize`)."""
         n = out.shape[1]
-        self._free_calls += 1
-        kept = self._free_calls > 1 and 16 * self.mu.size * n <= POWERS_BYTES
-        if weights.shape[0] > FREE_ROWS_DIRECT or kept:
-            stacked, powers = np.hstack([weights.real, -weights.imag]), self.powers(n)
-            rows = max(1, int(CHUNK_BYTES // max(1, 8 * n)))
-            for start in range(0, out.shape[0], rows):
-                out[start : start + rows] = stacked[start : start + rows] @ powers
-            return
-        out[:] = 0.0
-        for i, (mu_i, life) in enumerate(zip(self.mu, self.lives(n), strict=True)):
-            out[:, :life] += (weights[:, i, None] * np.exp(np.log(mu_i) * np.arange(life))).real
+        stacked = np.hstack([weights.real, -weights.imag])
+        rows = max(1, int(CHUNK_BYTES // max(1, 8 * n)))
+        columns = max(1, int(POWERS_BYTES // (16 * self.mu.size)))
+        if n <= columns and self._powers.shape[1] < n:
+            self._powers = self.powers(0, n)
+        for start in range(0, n, columns):
+            stop = min(start + columns, n)
+            kept = n <= columns
+            block = self._powers[:, start:stop] if kept else self.powers(start, stop)
+            for first in range(0, out.shape[0], rows):
+                out[first : first + rows, start:stop] = stacked[first : first + rows] @ block
 
 
 def _modal(model: DiscreteModel) -> _Modal | None:
     cached = getattr(model, "_modal_cache", None)
     if cached is None:
         mu, V = np.linalg.eig(model.Phi)
-        form = _Modal(model, mu, V) if np.linalg.cond(V) < MODAL_CONDITION_LIMIT else None
+        try:
+            Vinv = np.linalg.inv(V)
+        except np.linalg.LinAlgError:  # a defective Φ: no basis of eigenvectors
+            Vinv = np.full(V.shape, np.inf)
+        # cond₁(V) = ‖V‖₁‖V⁻¹‖₁ from the inverse the modal form needs anyway (an SVD for
+        # cond₂ costs 1.5× the inverse at 272 states; cond₂/n ≤ cond₁ ≤ n·cond₂)
+        condition = np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1)
+        form = _Modal(model, mu, V, Vinv) if condition < MODAL_CONDITION_LIMIT else None
         cached = (form,)
         object.__setattr__(model, "_modal_cache", cached)
     return cached[0]
