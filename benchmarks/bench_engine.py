@@ -2,23 +2,32 @@
 
 10 s at 1 kHz, (1 − cos) bump H = 0.03 m, L = 1 m. Each method's error is measured
 against a fine reference (DOP853, rtol 1e-11, max_step L/V/40) on the 1 kHz output grid:
-peak car body acceleration and Wz (seed-001 form). The engine's time is the best of 20
-runs from scratch (discretisation included); each solve_ivp run is timed once. Run:
+peak car body acceleration and Wz (seed-001 form). The engine's time is the least process
+CPU time of 20 runs from scratch (discretisation included); each solve_ivp run is timed
+once. The batch of 64 speeds runs with the compiled loop and rail inputs per block
+(`RailInputs`), against the numpy time loop on whole records (the route before). Peak
+memory (the peak resident set of a fresh interpreter, imports included) for 1024 cases ×
+10 s: a Python loop of scipy.signal.lsim, one case at a time, against the engine with rail
+inputs per block and with whole records. Run:
 
-    .venv/bin/python benchmarks/bench_engine.py
+    PYTHONPATH=src .venv/bin/python benchmarks/bench_engine.py [--no-memory]
 """
 
 from __future__ import annotations
 
+import resource
+import subprocess
+import sys
 import time
 
 import numpy as np
+from scipy import signal
 from scipy.integrate import solve_ivp
 
 from railride.comfort import wz_lines_weighted
 from railride.engine import discretize, simulate, simulation, state_space
 from railride.engine.discretize import _cache as discretisations
-from railride.engine.excitation import delays, lead_motion, rail_inputs
+from railride.engine.excitation import RailInputs, delays, lead_motion, rail_inputs
 from railride.model.assembly import assemble
 from railride.model.outputs import Output
 from railride.track import CosineBump
@@ -34,18 +43,57 @@ def setup():
     return model, system
 
 
-def engine(model, system, speeds, repeats=20):
+def engine(model, system, speeds, repeats=20, blocks=False):
     """Discretise and run all speeds at once, from scratch each time (no cached
-    discretisation); returns (best seconds of ``repeats``, outputs)."""
+    discretisation), rail inputs per block or whole; returns (least CPU seconds of
+    ``repeats``, outputs)."""
     best = float("inf")
     for _ in range(repeats):
         discretisations.clear()  # from scratch: the set-up is in every repetition
-        start = time.perf_counter()
+        start = time.process_time()
         discrete = discretize(system, DT)
-        u = rail_inputs(model, system, CosineBump(H, L), [lead_motion(v, T) for v in speeds])
+        motions = [lead_motion(v, T) for v in speeds]
+        if blocks:
+            u = RailInputs(model, system, CosineBump(H, L), motions)
+        else:
+            u = rail_inputs(model, system, CosineBump(H, L), motions)
         y = simulate(discrete, u, n_samples=T.size)[:, 0, :]
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best, y
+
+
+MEMORY_CASES = 1024
+
+
+def memory_case(route: str) -> None:
+    """Run 1024 speeds × 10 s by ``route`` (lsim, blocks, whole) and print the peak
+    resident set (MiB) of this process."""
+    model, system = setup()
+    speeds = np.linspace(15.0, 60.0, MEMORY_CASES)
+    if route == "lsim":
+        lti = signal.StateSpace(system.A, system.B, system.C, system.D)
+        y = np.empty((MEMORY_CASES, 1, T.size))
+        for c, v in enumerate(speeds):
+            u = rail_inputs(model, system, CosineBump(H, L), [lead_motion(v, T)])[0]
+            u = np.pad(u, ((0, 0), (0, T.size - u.shape[1])))
+            y[c] = signal.lsim(lti, u.T, T)[1].T
+    else:
+        motions = [lead_motion(v, T) for v in speeds]
+        records = RailInputs(model, system, CosineBump(H, L), motions)
+        u = records if route == "blocks" else records.block(0, records.shape[2])
+        y = simulate(discretize(system, DT), u, n_samples=T.size)
+    assert np.isfinite(y).all()
+    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+
+
+def peak_memory() -> dict[str, float]:
+    """Peak resident set (MiB) of each route, each in a fresh interpreter."""
+    peaks = {}
+    for route in ("lsim", "blocks", "whole"):
+        command = [sys.executable, __file__, "--memory-case", route]
+        done = subprocess.run(command, check=True, capture_output=True, text=True)
+        peaks[route] = float(done.stdout.split()[-1])
+    return peaks
 
 
 def ivp(model, system, speed, method, **options):
@@ -114,7 +162,7 @@ def main():
         )
 
     speeds = np.linspace(15.0, 60.0, 64)
-    t_batch, _ = engine(model, system, speeds)
+    t_batch, _ = engine(model, system, speeds, blocks=True)
     sample = speeds[:: len(speeds) // 4]
     t_rk = np.mean([ivp(model, system, v, "RK45", max_step=L / v / 10)[0] for v in sample])
     print(
@@ -126,15 +174,27 @@ def main():
     t_numpy, _ = engine(model, system, speeds)
     simulation.COMPILED = True
     print(
-        f"batch with the numpy time loop instead of the compiled one: {t_numpy:.3f} s "
-        f"(compiled {t_numpy / t_batch:.2f}× faster, rail inputs and discretisation included)"
+        f"batch with the numpy time loop on whole records instead: {t_numpy:.3f} s "
+        f"(compiled and per block {t_numpy / t_batch:.2f}× faster, rail inputs and "
+        "discretisation included)"
     )
     print(f"single case: RK45 / engine = {rows[1][1] / t_engine:.0f}×  (target ≥ 300×)")
     print(
         f"batch: RK45 per case / engine per case = {t_rk / (t_batch / speeds.size):.0f}×  "
-        "(target ≥ 2000×)"
+        "(target ≥ 10 000×)"
     )
+    if "--no-memory" not in sys.argv:
+        peaks = peak_memory()
+        print(
+            f"peak memory, {MEMORY_CASES} cases × {DURATION:g} s: lsim loop {peaks['lsim']:.0f} "
+            f"MiB; engine, rail inputs per block {peaks['blocks']:.0f} MiB "
+            f"({peaks['blocks'] / peaks['lsim']:.2f}× lsim's; target ≤ 1.5×), whole records "
+            f"{peaks['whole']:.0f} MiB ({peaks['whole'] / peaks['lsim']:.2f}×)"
+        )
 
 
 if __name__ == "__main__":
-    main()
+    if "--memory-case" in sys.argv:
+        memory_case(sys.argv[sys.argv.index("--memory-case") + 1])
+    else:
+        main()

@@ -21,7 +21,7 @@ from railride.jit import COMPILED, njit
 
 MODAL_CONDITION_LIMIT = 1e8  # above this cond₁(V), the modal path loses digits: recur instead
 CHUNK_BYTES = 64 * 2**20  # bound on the modal work array of a block of samples
-BLOCK_BYTES = 4 * 2**20  # bound on a block of input samples asked of an InputBlocks
+BLOCK_BYTES = 4 * 2**20  # bound on a block of inputs asked for, and on a free-response chunk
 # One recursive filter per mode beats a time loop over all (cases × modes) below this size
 # (measured: about 20 ns per filtered sample against about 4 µs per loop step).
 FILTER_PER_MODE_LIMIT = 200
@@ -303,12 +303,12 @@ class _Modal:
     def free_response(self, weights: np.ndarray, out: np.ndarray) -> None:
         """out[:, j] = Re Σ_i weights[:, i]·μ_i^j for j = 0 … n−1 (``out``: rows × n, a
         view written in place): products with the powers of μ, a block of samples and a
-        chunk of rows at a time (no second array of the output's size). The powers of a
+        chunk of rows (BLOCK_BYTES) at a time: no second array of the output's size. The powers of a
         model's longest free response are kept, up to POWERS_BYTES (a model run again:
         its discretisation is kept, `engine.discretize`)."""
         n = out.shape[1]
         stacked = np.hstack([weights.real, -weights.imag])
-        rows = max(1, int(CHUNK_BYTES // max(1, 8 * n)))
+        rows = max(1, int(BLOCK_BYTES // max(1, 8 * n)))
         columns = max(1, int(POWERS_BYTES // (16 * self.mu.size)))
         if n <= columns and self._powers.shape[1] < n:
             self._powers = self.powers(0, n)
