@@ -122,14 +122,18 @@ class Simulator:
 
 class GatewayAlone(Simulator):
     """`railride gui` on a scenario with no simulator behind it: the pages get the line
-    and the car, and a test gives the 3D view its vehicle states itself."""
+    and the car, and a test gives the 3D view its vehicle states itself (in the page, or
+    as datagrams to ``self.udp``, the gateway's UDP address)."""
 
     def __init__(self, scenario: Path, logs: Path):
         self.stderr_path = logs / "gui.stderr"
         self.stdout_path = logs / "gui.stdout"
-        silent = f"127.0.0.1:{free_port_block(1)}"  # nobody listens: commands go nowhere
+        port = free_port_block(2)
+        silent = f"127.0.0.1:{port + 1}"  # nobody listens: commands go nowhere
+        self.udp = ("127.0.0.1", port)
+        bind = f"{self.udp[0]}:{self.udp[1]}"
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "railride", "gui", str(scenario), "--bind", "127.0.0.1:0"]
+            [sys.executable, "-m", "railride", "gui", str(scenario), "--bind", bind]
             + ["--sim", silent, "--tcu", silent, "--motion", "", "--http", "127.0.0.1:0"]
             + ["--output", str(logs / "output")],
             stdout=open(self.stdout_path, "w"),

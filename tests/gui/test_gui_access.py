@@ -24,8 +24,9 @@ from tornado.websocket import WebSocketClosedError, websocket_connect
 
 from railride.gui.access import LOG_LINE, MAX_DEPTH, MAX_MESSAGE, Access, depth
 from railride.gui.commands import Settings
-from railride.gui.gateway import Gateway, serve_http
+from railride.gui.gateway import Gateway
 from railride.gui.viewer import RunFolder, application
+from railride.gui.web import serve_http
 
 from .conftest import wait_for
 

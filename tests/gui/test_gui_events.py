@@ -16,8 +16,7 @@ import time
 import pytest
 from tornado.websocket import websocket_connect
 
-from railride.gui import clients
-from railride.gui import gateway as gateway_module
+from railride.gui import clients, web
 from railride.gui.commands import Settings
 from railride.gui.gateway import Gateway
 from railride.gui.geometry import line_payload
@@ -182,7 +181,7 @@ async def _every_event_arrives_after_a_stall():
 def small_send_buffer(monkeypatch):
     """The gateway's kernel send buffer per browser at its minimum: the stall shows within
     a few frames, not after the usual 64 kB."""
-    monkeypatch.setattr(gateway_module, "SEND_BUFFER", 4096)
+    monkeypatch.setattr(web, "SEND_BUFFER", 4096)
 
 
 @pytest.mark.slow

@@ -151,3 +151,56 @@ async def _choose_a_scenario_file(folder):
 
 def test_a_scenario_file_is_chosen_from_the_examples_and_the_folder(tmp_path):
     asyncio.run(_choose_a_scenario_file(tmp_path))
+
+
+async def _stream_at_100_hz():
+    sim = Endpoint()
+    gateway = Gateway(SETTINGS, None, ("127.0.0.1", 0), [sim.address])
+    _, port = gateway.listen(("127.0.0.1", 0))
+    ws = await websocket_connect(f"ws://127.0.0.1:{port}/ws?kind=view")
+
+    async def samples(quiet: float = 0.3) -> list[dict]:
+        """The samples received until none came for ``quiet`` s."""
+        out = []
+        try:
+            while True:
+                message = json.loads(await asyncio.wait_for(ws.read_message(), quiet))
+                if message["type"] == "sample":
+                    out.append(message["d"])
+        except TimeoutError:
+            return out
+
+    def state(k: int) -> VehicleState:
+        return VehicleState(s=100.0 + k, km=206.4, speed=1.0, flags=int(VehicleFlag.RUNNING))
+
+    try:
+        await _replies(ws, "hello")
+        # 100 Hz of simulation time: below the 127 Hz the comfort filters need
+        for k in range(100):
+            sim.send(state(k), [gateway.link.address], 0.01 * k)
+            await asyncio.sleep(0.002)
+        await samples()
+        assert gateway.link.counters.received == 100  # every one, not the first 20
+        assert gateway.monitor.comfort.refused is not None
+        assert "127 Hz" in gateway.monitor.comfort.refused
+        assert [e for e in gateway.log_book.entries.values() if "Cc not computed" in e["text"]]
+        # a burst of 10 states between two drains: the sample forwarded is the newest
+        for k in range(100, 110):
+            sim.send(state(k), [gateway.link.address], 0.01 * k)
+        burst = await samples()
+        assert burst and len(burst) <= 2 and burst[-1]["s"] == pytest.approx(209.0)
+        assert burst[-1]["cy"] is None  # no Cc from a stream too slow for it
+        assert gateway.link.counters.received == 110
+    finally:
+        ws.close()
+        gateway.close()
+        sim.close()
+
+
+@pytest.mark.slow
+def test_a_100_hz_stream_goes_on_and_the_newest_state_is_forwarded():
+    """A stream too slow for the Cc filters gets no Cc (and a log line saying why) but
+    goes on: the filters' refusal once ended the gateway's UDP loop at the 20th state
+    (the rate is estimated from 20). A burst between two drains of the socket is
+    forwarded as its newest state, not its oldest."""
+    asyncio.run(_stream_at_100_hz())

@@ -12,57 +12,39 @@ port. The gateway also raises the alarms (`railride.gui.alarms`), records what i
 receives and writes a run report at a stop or the end of the line
 (`railride.gui.export`).
 
-Pages: ``/`` operator GUI, ``/view`` 3D view alone (``?camera=cab|outside``,
-``?fov=DEGREES`` horizontal, ``?wide=1``, ``?scale=0.5`` fixed render resolution, adaptive without;
-``?projection=dome`` for the dome screen, `railride.gui.dome`: a bad dome option is refused with
-the page's 400 naming it), ``/api/dome`` a dome page's options, ``/api/line`` the line geometry,
-``/api/config``, ``/api/status`` (what the status panel shows), ``/ws`` the WebSocket (JSON messages, `railride.gui.commands` for the operator's).
+The HTTP side (pages, API, WebSocket, the access checks) is `railride.gui.web`; the
+operator's requests are `railride.gui.operator_requests`.
 """
 
 from __future__ import annotations
 
 import asyncio
-import errno
 import json
-import socket
 import struct
 import sys
 import time
 from dataclasses import asdict, replace
 from pathlib import Path
 
-import tornado.escape
-import tornado.netutil
-import tornado.web
-import tornado.websocket
 from tornado.httpserver import HTTPServer
 
 from railride.control.tilt import STRATEGIES
-from railride.errors import InputError
 from railride.files import to_json
-from railride.gui.access import MAX_MESSAGE, Access, Guard, MessageError, clip, parse_message
+from railride.gui.access import Access, clip
 from railride.gui.alarms import AlarmLog, Checks
 from railride.gui.clients import Client
 from railride.gui.commands import (
-    SCENARIO_FIELDS,
-    SET_FIELDS,
-    CommandError,
     Settings,
     allowed_folders,
-    apply_scenario,
-    apply_set,
-    load_choice,
-    only,
-    run_command,
     run_table,
     scenario_choices,
-    set_command,
     settings_command,
 )
 from railride.gui.context import build_context
-from railride.gui.dome import CalibrationFile, QueryError, load_calibration, view_options
-from railride.gui.export import Outputs, pct_csv, samples_csv, write_report
+from railride.gui.dome import CalibrationFile, load_calibration
+from railride.gui.export import Outputs, write_report
 from railride.gui.monitor import Monitor
+from railride.gui.web import application, serve_http
 from railride.realtime.link import Endpoint, Packet
 from railride.realtime.protocol import (
     MAX_DATAGRAM,
@@ -81,33 +63,6 @@ STATUS_PERIOD = 0.5  # s between status frames to the browsers
 POLL_PERIOD = 0.01  # s between drains of the UDP socket (adds ≤ 10 ms to the display delay)
 TYPE = struct.Struct("<H")  # the header's message type, at offset 6
 SEND_BUFFER = 64 * 1024  # bytes of kernel send buffer per browser (≈ 1 s of frames)
-
-
-def serve_http(
-    application: tornado.web.Application,
-    http,
-    fallback: bool = False,
-    log=lambda text: print(text, file=sys.stderr, flush=True),
-    token: str | None = None,
-) -> tuple[HTTPServer, Access]:
-    """Serve ``application`` on ``http`` (host, port; port 0 for any free one) behind the
-    `Access` checks (``token``: see `Access.for_bind`): the server and its access; `InputError`
-    naming --http if it cannot bind. With ``fallback`` a port in use is replaced by a free
-    one (for the default port)."""
-    try:
-        sockets = tornado.netutil.bind_sockets(http[1], http[0])
-    except OSError as exc:
-        if not (fallback and exc.errno == errno.EADDRINUSE):
-            raise InputError(
-                f"cannot serve HTTP on {http[0]}:{http[1]}: {exc.strerror}", key="--http"
-            ) from None
-        log(f"gui: port {http[1]} is in use; serving on a free port instead")
-        sockets = tornado.netutil.bind_sockets(0, http[0])
-    host, port = sockets[0].getsockname()[:2]
-    access = Access.for_bind(host, port, token)
-    server = HTTPServer(Guard(application, access, log), max_body_size=MAX_MESSAGE)
-    server.add_sockets(sockets)
-    return server, access
 
 
 class Gateway:
@@ -159,6 +114,7 @@ class Gateway:
         self._session: int | None = None
         self._resets = 0
         self._run_key: tuple[str | None, bool] | None = None
+        self._refused: str | None = None  # the last reason logged why Cc is not computed
         self.log_book, self.checks = AlarmLog(), Checks()
         self.outputs = Outputs(output)
         self.choices = scenario_choices([base] if base is not None else [])
@@ -209,9 +165,11 @@ class Gateway:
                 packets.append(Packet(header, message, source, 0))
 
     def _on_udp(self) -> None:
+        """One drain: every packet to the monitor (events as they happen), then one plot
+        sample of the newest state, if due."""
         now = time.monotonic()
         for packet in self._drain():
-            sample = self.monitor.packet(packet, now)
+            self.monitor.packet(packet, now)
             if (
                 packet.header.type is MsgType.VEHICLE_STATE
                 and packet.header.session != self._session
@@ -221,8 +179,13 @@ class Gateway:
                 self._resets = self.monitor.resets
                 self.event({"type": "reset"})
             self._run_events()
-            if sample is not None:
-                self.stream("sample", {"type": "sample", "d": sample})
+        sample = self.monitor.sample(now)
+        if sample is not None:
+            self.stream("sample", {"type": "sample", "d": sample})
+        refused = self.monitor.comfort.refused
+        if refused is not None and refused != self._refused:
+            self._refused = refused
+            self.post_log([self.log_book.note("gateway", refused, self.run_view()["t"])])
         if self.monitor.new_results:
             for result in self.monitor.new_results:
                 self.event({"type": "pct", "d": result})
@@ -281,7 +244,7 @@ class Gateway:
                     if before is not None
                     else f"simulator connected, run {view['state']}"
                 )
-                self._log([self.log_book.note("dynamics", text, view["t"])])
+                self.post_log([self.log_book.note("dynamics", text, view["t"])])
             self._run_key = key
             self.event({"type": "run", **view})
             if view["state"] in ("STOPPED", "ARRIVED") and before != view["state"]:
@@ -301,7 +264,7 @@ class Gateway:
         try:
             await asyncio.get_running_loop().run_in_executor(None, write_report, *args)
         except OSError as exc:
-            self._log(
+            self.post_log(
                 self.log_book.update(
                     {
                         "report": (
@@ -315,7 +278,7 @@ class Gateway:
                 )
             )
             return
-        self._log([self.log_book.note("gateway", f"report written to {folder}")])
+        self.post_log([self.log_book.note("gateway", f"report written to {folder}")])
         self.event(
             {
                 "type": "report",
@@ -323,20 +286,6 @@ class Gateway:
                 "url": f"/files/{self.outputs.relative(folder)}/summary.json",
             }
         )
-
-    def _record(self, on) -> None:
-        if not isinstance(on, bool):
-            raise CommandError("on", f"expected true or false, got {on!r}")
-        if on == (self.outputs.recorder is not None):
-            raise CommandError("on", f"the recording is {'on' if on else 'off'} already")
-        if on:
-            path = self.outputs.start_recording(self.settings.name)
-            entry = self.log_book.note("gateway", f"recording to {path}")
-        else:
-            path, count = self.outputs.stop_recording()
-            entry = self.log_book.note("gateway", f"recording stopped: {count} datagrams in {path}")
-        self._log([entry])
-        self.event({"type": "recording", **self.recording_view()})
 
     def recording_view(self) -> dict:
         path = self.outputs.recording
@@ -346,14 +295,15 @@ class Gateway:
             "url": None if path is None else f"/files/{self.outputs.relative(path)}",
         }
 
-    def _log(self, entries: list[dict]) -> None:
+    def post_log(self, entries: list[dict]) -> None:
+        """The alarm log's new or changed ``entries`` to every browser."""
         for entry in entries:
             self.event({"type": "log", "d": entry})
 
     def _check_alarms(self, status: dict) -> None:
         samples = list(self.monitor.history)[-300:]  # 6 s at 50 Hz
         conditions = self.checks.evaluate(status, samples, self.settings, time.monotonic())
-        self._log(self.log_book.update(conditions, self.run_view()["t"]))
+        self.post_log(self.log_book.update(conditions, self.run_view()["t"]))
 
     # ---- browser side ----------------------------------------------------------------
     def _text(self, message: dict) -> str:
@@ -437,147 +387,12 @@ class Gateway:
             "recording": self.recording_view(),
         }
 
-    async def request(self, client: Client, message: dict) -> dict:
-        """Handle one browser message; the reply (ack or error naming the field)."""
-        kind = message.get("type")
-        ident = message.get("id")
-        try:
-            if kind == "fps":
-                client.fps, client.delay_ms = message.get("fps"), message.get("delay_ms")
-                client.scale = message.get("scale")
-                return {}
-            if kind == "run":
-                request = {k: v for k, v in message.items() if k not in ("type", "id")}
-                self.send(
-                    run_command(
-                        request,
-                        self.monitor.run_state
-                        if self.monitor.alive("dynamics", time.monotonic())
-                        else None,
-                    )
-                )
-            elif kind == "set":
-                only(message, SET_FIELDS)
-                self.settings = apply_set(self.settings, message, self.context.speed_max)
-                self.monitor.compensation = self.settings.compensation
-                self.send(set_command(self.settings, message))
-            elif kind == "record":
-                only(message, ("on",))
-                self._record(message.get("on"))
-            elif kind == "ack":
-                try:
-                    self._log(self.log_book.acknowledge(message.get("entry")))
-                except KeyError:
-                    raise CommandError("entry", f"no log entry {message.get('entry')!r}") from None
-            elif kind == "scenario":
-                await self._scenario({k: v for k, v in message.items() if k != "id"})
-            else:
-                raise CommandError("type", f"expected run, set, scenario or ack, got {kind!r}")
-        except CommandError as exc:
-            self.errors += 1
-            self.log(f"gui: refused {message!r}: {exc}")
-            return {"type": "error", "id": ident, "field": exc.field, "message": str(exc)}
-        return {"type": "ack", "id": ident, "settings": asdict(self.settings)}
-
-    async def _scenario(self, message: dict) -> None:
-        if self.busy:
-            raise CommandError("scenario", "a restart is under way; try again when it is done")
-        if "file" in message:  # one of the offered scenario files
-            only(message, ("file",))
-            if self.restart_processes is None:
-                raise CommandError(
-                    "file",
-                    "loading a scenario restarts the processes; this "
-                    "gateway does not own them (use `railride simulator`)",
-                )
-            settings, scenario, base, _ = load_choice(
-                message["file"], self.choices, self.settings.motion
-            )
-            await self._restart(settings, (scenario, base), message["file"])
-            return
-        only(message, SCENARIO_FIELDS + SET_FIELDS)
-        settings = apply_scenario(self.settings, message, self.folders)
-        changed = [f for f in SCENARIO_FIELDS if getattr(settings, f) != getattr(self.settings, f)]
-        if changed and self.restart_processes is None:
-            raise CommandError(
-                changed[0],
-                "changing the line, vehicle, strategy or motion base "
-                "restarts the processes; this gateway does not own them "
-                "(use `railride simulator`)",
-            )
-        loop = asyncio.get_running_loop()
-        generation = self.context.generation + 1
-        context = (
-            await loop.run_in_executor(None, build_context, settings, generation)
-            if changed
-            else self.context
-        )
-        runtime = {k: v for k, v in message.items() if k in SET_FIELDS}
-        if not changed:
-            self.settings = apply_set(settings, runtime, context.speed_max)
-            self.monitor.compensation = self.settings.compensation
-            self.send(set_command(self.settings, runtime))
-            return
-        settings = replace(apply_set(settings, runtime, context.speed_max), speed=None)
-        await self._restart(settings, None, self.chosen, context)
-
-    async def _restart(self, settings: Settings, scenario, chosen, context=None) -> None:
-        """Restart the processes on ``settings`` (and a new ``scenario``: (its model, its
-        folder)); then tell the browsers."""
-        loop = asyncio.get_running_loop()
-        if context is None:
-            context = await loop.run_in_executor(
-                None, build_context, settings, self.context.generation + 1
-            )
-        self.busy = True
-        self.event({"type": "restarting"})
-        try:
-            await loop.run_in_executor(
-                None, self.restart_processes, settings, *([] if scenario is None else [scenario])
-            )
-        finally:
-            self.busy = False
-        self.settings, self.context, self.chosen = settings, context, chosen
-        self.monitor = Monitor(
-            json.loads(context.line_json), context.floor_gain, settings.compensation
-        )
-        self.event({"type": "scenario", "config": self.config()})
-
     # ---- serving ---------------------------------------------------------------------
-    def application(self) -> tornado.web.Application:
-        return tornado.web.Application(
-            [
-                (r"/", _Page, {"name": "gui.html"}),
-                (r"/view", _ViewPage, {"dome": lambda: self.dome}),
-                (r"/api/dome", _DomeOptions, {"dome": lambda: self.dome}),
-                (r"/api/line", _Json, {"get": lambda: self.context.line_json}),
-                (r"/api/config", _Json, {"get": lambda: to_json(self.config())}),
-                (r"/api/status", _Json, {"get": lambda: to_json(self.status())}),
-                (
-                    r"/api/export/samples.csv",
-                    _Csv,
-                    {"get": lambda: samples_csv(list(self.monitor.history))},
-                ),
-                (
-                    r"/api/export/pct.csv",
-                    _Csv,
-                    {"get": lambda: pct_csv(self.monitor.transitions.results)},
-                ),
-                (r"/files/(.*)", tornado.web.StaticFileHandler, {"path": str(self.outputs.folder)}),
-                (r"/ws", _Socket, {"gateway": self}),
-                (r"/static/(.*)", tornado.web.StaticFileHandler, {"path": str(STATIC)}),
-            ],
-            websocket_ping_interval=self.ping_s,
-            websocket_ping_timeout=self.ping_s,
-            compress_response=True,
-            websocket_max_message_size=MAX_MESSAGE,
-        )
-
     def listen(self, http, fallback: bool = False, token: str | None = None) -> tuple[str, int]:
         """Bind HTTP on ``http`` (host, port; port 0 for any; see `serve_http` for
-        ``fallback`` and ``token``) and start reading UDP; the HTTP address bound (and
+        ``fallback`` and ``token``; the pages: `railride.gui.web.application`) and start reading UDP; the HTTP address bound (and
         ``self.access``: address and token)."""
-        self._server, self.access = serve_http(self.application(), http, fallback, self.log, token)
+        self._server, self.access = serve_http(application(self), http, fallback, self.log, token)
         self._tasks += [
             asyncio.ensure_future(self._udp_loop()),
             asyncio.ensure_future(self._status_loop()),
@@ -585,9 +400,19 @@ class Gateway:
         return self.access.host, self.access.port
 
     async def _udp_loop(self) -> None:
+        """Drain the socket every `POLL_PERIOD`. A failure handling one drain is logged
+        (once per message) and counted; the subscription goes on."""
+        failures: set[str] = set()
         while True:
             await asyncio.sleep(POLL_PERIOD)
-            self._on_udp()
+            try:
+                self._on_udp()
+            except Exception as exc:  # a bug must not end the subscription silently
+                self.errors += 1
+                text = f"gui: error handling datagrams: {type(exc).__name__}: {exc}"
+                if text not in failures and len(failures) < 100:
+                    failures.add(text)
+                    self.log(text)
 
     async def _status_loop(self) -> None:
         while True:
@@ -607,109 +432,3 @@ class Gateway:
         if self.outputs.recorder is not None:
             self.outputs.stop_recording()
         self.link.close()
-
-
-class _Page(tornado.web.RequestHandler):
-    def initialize(self, name: str):
-        self.name = name
-
-    def get(self):
-        self.set_header("Content-Type", "text/html; charset=utf-8")
-        self.set_header("Cache-Control", "no-cache")
-        self.write((STATIC / self.name).read_bytes())
-
-
-def _query(handler: tornado.web.RequestHandler) -> dict[str, str]:
-    return {k: handler.get_query_argument(k) for k in handler.request.query_arguments}
-
-
-class _ViewPage(_Page):
-    """The 3D view; a bad dome option is a 400 page naming it (not a silent default)."""
-
-    def initialize(self, dome):
-        super().initialize("view.html")
-        self.dome = dome
-
-    def get(self):
-        try:
-            view_options(_query(self), self.dome())
-        except QueryError as exc:
-            self.set_status(400)
-            self.set_header("Content-Type", "text/html; charset=utf-8")
-            self.write(
-                "<!doctype html><title>railride — 3D view: bad option</title>"
-                f'<p id="error" style="font: 20px sans-serif; color: #b00">'
-                f"{tornado.escape.xhtml_escape(str(exc))}</p>"
-            )
-            return
-        super().get()
-
-
-class _DomeOptions(tornado.web.RequestHandler):
-    """What a dome page renders (`railride.gui.dome.view_options`), or 400 with the field."""
-
-    def initialize(self, dome):
-        self.dome = dome
-
-    def get(self):
-        self.set_header("Content-Type", "application/json")
-        try:
-            self.write(to_json(view_options(_query(self), self.dome())))
-        except QueryError as exc:
-            self.set_status(400)
-            self.write(to_json({"field": exc.field, "message": exc.message}))
-
-
-class _Json(tornado.web.RequestHandler):
-    def initialize(self, get):
-        self.getter = get
-
-    def get(self):
-        self.set_header("Content-Type", "application/json")
-        self.write(self.getter())
-
-
-class _Csv(tornado.web.RequestHandler):
-    def initialize(self, get):
-        self.getter = get
-
-    def get(self):
-        self.set_header("Content-Type", "text/csv; charset=utf-8")
-        self.set_header(
-            "Content-Disposition", f"attachment; filename={self.request.path.rsplit('/', 1)[-1]}"
-        )
-        self.write(self.getter())
-
-
-class _Socket(tornado.websocket.WebSocketHandler):
-    def initialize(self, gateway: Gateway):
-        self.gateway = gateway
-        self.client: Client | None = None
-
-    def open(self):
-        kind = self.get_argument("kind", "gui")
-        self.client = Client(self, "view" if kind == "view" else "gui", self.gateway.log)
-        self.set_nodelay(True)
-        stream = self.ws_connection.stream if self.ws_connection else None
-        if stream is not None and stream.socket is not None:  # a stalled browser is seen in seconds
-            stream.socket.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, SEND_BUFFER)
-        self.gateway.clients.add(self.client)
-        self.client.event(to_json(self.gateway.hello(), separators=(",", ":")))
-
-    async def on_message(self, text):
-        try:
-            message = parse_message(text)
-        except MessageError as exc:
-            self.gateway.errors += 1
-            self.gateway.log(f"gui: refused a message of {len(text)} characters: {exc}")
-            reply = {"type": "error", "field": "message", "message": str(exc)}
-        else:
-            reply = await self.gateway.request(self.client, message)
-        if reply and self.client is not None:
-            self.client.event(to_json(reply))
-
-    def on_close(self):
-        if self.client in self.gateway.clients:
-            self.gateway.clients.discard(self.client)
-            self.gateway.skipped_gone += self.client.skipped
-            self.gateway.too_slow += self.client.dropped_reason is not None

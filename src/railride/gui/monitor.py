@@ -1,9 +1,11 @@
 """The gateway's picture of the simulation, built from protocol packets alone: the plot
 samples pushed to the browsers, the ride values, and the health of every subsystem.
 
-`Monitor.packet` takes each accepted `railride.realtime.link.Packet`; it returns a plot
-sample when one is due (at most one per `SAMPLE_PERIOD` of wall time, the newest vehicle
-state, so that what the browser shows is never older than it must be). `status` sums
+`Monitor.packet` takes each accepted `railride.realtime.link.Packet`; `Monitor.sample`,
+called after each drain of the socket, gives a plot sample when one is due: at most one
+per `SAMPLE_PERIOD` of wall time, of the newest vehicle state received (the last of the
+drain, so that what the browser shows is never older than it must be; the states in
+between feed the ride values but are not forwarded). `status` sums
 up each subsystem for the status panel. Units SI; ``tw`` is the sim's send time as Unix
 epoch milliseconds (the sender's CLOCK_MONOTONIC moved to the wall clock of this host,
 valid when the dynamics server runs on the same host), for the display-delay figure.
@@ -100,17 +102,18 @@ class Monitor:
         self.resets = 0  # the dynamics restarted or its run was reset
         self._last_sample = -math.inf
         self._last_t = None
+        self._newest: tuple | None = None  # (header, message): the newest state not sampled
 
     # ---- input ---------------------------------------------------------------------
-    def packet(self, packet, now: float) -> dict | None:
-        """Take one packet received at ``now`` (monotonic s); a plot sample if one is due."""
+    def packet(self, packet, now: float) -> None:
+        """Take one packet received at ``now`` (monotonic s)."""
         h, m = packet.header, packet.message
         self.losses.see(h)
         if h.type is MsgType.VEHICLE_STATE:
             self.rates.hit("state", now)
             self.heard["dynamics"] = now
-            return self._state(h, m, now)
-        if h.type is MsgType.TRACK_PREVIEW:
+            self._state(h, m)
+        elif h.type is MsgType.TRACK_PREVIEW:
             self.rates.hit("preview", now)
             self.preview = m
         elif h.type is MsgType.TILT_COMMAND:
@@ -124,7 +127,6 @@ class Monitor:
             self.rates.hit("motion_command", now)
         elif h.type is MsgType.SUBSYSTEM_STATUS:
             self._subsystem(m, now)
-        return None
 
     def _subsystem(self, m, now: float) -> None:
         name = Subsystem(m.subsystem).name.lower()
@@ -144,23 +146,29 @@ class Monitor:
         t = self.heard.get(name)
         return t is not None and now - t <= ALIVE_S
 
-    def _state(self, h, m, now: float) -> dict | None:
+    def _state(self, h, m) -> None:
         self.run_state = RunState(m.run_state)
         if h.session != self.session or (
             self._last_t is not None and h.sim_time < self._last_t - 1e-9
         ):
             self._restart(h.session)
         elif self._last_t is not None and h.sim_time <= self._last_t:
-            return None  # paused: the same instant again
+            return  # paused: the same instant again
         self._last_t = h.sim_time
-        ay, az = m.body_ay, m.body_az  # floor, car centre, y left and z up
-        vertical = bool(m.flags & VehicleFlag.VERTICAL)  # else no vertical motion to rate
-        self.comfort.add(h.sim_time, ay, az)
-        self.transitions.add(h.sim_time, m.s, ay, m.seat_rate[0])
+        self.comfort.add(h.sim_time, m.body_ay, m.body_az)  # floor, car centre, y left, z up
+        self.transitions.add(h.sim_time, m.s, m.body_ay, m.seat_rate[0])
         self.new_results.extend(self.transitions.check(m.s))
-        if now - self._last_sample < SAMPLE_PERIOD:
+        self._newest = (h, m)
+
+    def sample(self, now: float) -> dict | None:
+        """The plot sample of the newest state received, if one is due at ``now``
+        (monotonic s) and a state came since the last sample; else None."""
+        if self._newest is None or now - self._last_sample < SAMPLE_PERIOD:
             return None
         self._last_sample = now
+        (h, m), self._newest = self._newest, None
+        ay = m.body_ay
+        vertical = bool(m.flags & VehicleFlag.VERTICAL)  # else no vertical motion to rate
         cc_y, cc_z = self.comfort.value()
         c = self.compensation
         limit = self.preview.speed_limit[0] if self.preview is not None else None
@@ -201,6 +209,7 @@ class Monitor:
         self.transitions.reset()
         self.preview = None
         self._last_t = None
+        self._newest = None
         self.resets += 1
 
     # ---- output --------------------------------------------------------------------

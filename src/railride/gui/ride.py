@@ -5,7 +5,9 @@ vertical) and P_CT after each curve transition.
 Both read the car body floor at the car centre of VEHICLE_STATE (where EN 12299
 measures): ``body_ay`` (the 9-DOF tilting car; the gauge of the quasi-static references)
 and ``body_az`` (the vertical car), in m/s².
-The stream's rate is estimated from its first samples' simulation times.
+The stream's rate is estimated from its first samples' simulation times; a stream too
+slow for the weighting filters (ISO 8041-1's tolerances need some 127 Hz) gets no Cc,
+with the reason in `RunningComfort.refused`.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 
 from railride.comfort.en12299 import P_CT_MARGIN, p_ct_transition
 from railride.comfort.weighting import WeightingFilter
+from railride.errors import InputError
 
 CC_WINDOW = 5.0  # s, EN 12299 Cc
 RATE_SAMPLES = 20  # samples used to estimate the stream's rate
@@ -31,6 +34,7 @@ class RunningComfort:
 
     def reset(self) -> None:
         self.fs: float | None = None
+        self.refused: str | None = None  # why Cc is not computed (the stream's rate)
         self._t: list[float] = []
         self._pending: list[tuple[float, float]] = []
         self._filters: tuple[WeightingFilter, WeightingFilter] | None = None
@@ -39,6 +43,8 @@ class RunningComfort:
 
     def add(self, t: float, ay: float, az: float) -> None:
         """One sample: sim time (s), lateral and vertical specific force (m/s²)."""
+        if self.refused is not None:
+            return
         self._pending.append((ay, az))
         if self.fs is None:
             self._t.append(t)
@@ -46,11 +52,20 @@ class RunningComfort:
                 dt = float(np.median(np.diff(self._t)))
                 self.fs = 1.0 / dt if dt > 0 else None
                 if self.fs is not None:
-                    self._filters = (WeightingFilter("Wd", self.fs), WeightingFilter("Wb", self.fs))
+                    try:
+                        self._filters = (
+                            WeightingFilter("Wd", self.fs),
+                            WeightingFilter("Wb", self.fs),
+                        )
+                    except InputError as exc:
+                        self.refused = f"Cc not computed: {exc}"
+                        self._pending.clear()
+                        return
                     self._rings = np.zeros((2, max(int(round(CC_WINDOW * self.fs)), 1)))
 
     def value(self) -> tuple[float | None, float | None]:
-        """(Cc_y, Cc_z) in m/s², None until the stream's rate is known."""
+        """(Cc_y, Cc_z) in m/s², None until the stream's rate is known (and for good when
+        it is too slow: `refused`)."""
         filters, rings, fs = self._filters, self._rings, self.fs  # set together (`add`)
         if filters is None or rings is None or fs is None:
             return None, None

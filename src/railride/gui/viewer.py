@@ -18,8 +18,8 @@ import xarray as xr
 
 from railride.errors import InputError
 from railride.files import to_json
-from railride.gui.gateway import STATIC, _Page, serve_http
 from railride.gui.serve import _until_stopped, announce
+from railride.gui.web import STATIC, _Page, serve_http
 
 MAX_POINTS = 20000  # points per series sent to the browser (a longer record is strided)
 

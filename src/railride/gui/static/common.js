@@ -2,8 +2,9 @@
 // simulation clock used to extrapolate between samples, the line geometry, and the
 // display-delay statistics (window.railride) that the benchmark reads.
 
-export const stats = { delays: [], frames: 0, samples: 0, latest: null, history: [], errors: [] };
+export const stats = { delays: [], frames: 0, samples: 0, latest: null, history: [], errors: [], drawn: [] };
 const HISTORY = 3000; // samples kept in stats.history (60 s at 50 Hz)
+const DRAWN = 3000; // frames kept in stats.drawn
 window.railride = stats;
 
 // One WebSocket to the gateway, reconnecting with back-off (0.5 s doubling to 10 s, back
@@ -69,9 +70,16 @@ export class Link {
   }
 }
 
-// Simulation time against this browser's clock (s). The offset follows the smallest
-// arrival delay seen (the least-delayed sample is the best estimate), drifting up slowly,
-// and resyncs after a gap (pause, reconnect) or when simulation time goes back (reset).
+// Simulation time against this browser's clock (s), the same on every page that gets the
+// same stream: the offset (browser clock − simulation time) is the smallest seen over
+// the arrivals (the least-delayed sample is the best estimate: a page busy drawing a
+// frame handles its messages late, so the latest arrival would make its clock late by
+// its own frame time), creeping up by at most CREEP s per s (clock drift). It resyncs
+// when simulation time goes back (reset), after RESYNC_GAP s without a sample (pause,
+// reconnect) and on `resync()` (a run-state change: after a pause simulation time is
+// behind the wall clock by the pause).
+const CREEP = 0.002; // s per s
+const RESYNC_GAP = 2.0; // s
 export class SimClock {
   constructor() {
     this.offset = null;
@@ -82,14 +90,18 @@ export class SimClock {
   arrive(simTime) {
     const now = performance.now() / 1000;
     const offset = now - simTime;
-    if (this.offset === null || offset < this.offset || now - this.lastArrival > 0.3
+    if (this.offset === null || offset < this.offset || now - this.lastArrival > RESYNC_GAP
         || simTime < this.lastSim) {
       this.offset = offset;
     } else {
-      this.offset += (offset - this.offset) * 0.02;
+      this.offset = Math.min(this.offset + CREEP * (now - this.lastArrival), offset);
     }
     this.lastArrival = now;
     this.lastSim = simTime;
+  }
+
+  resync() {
+    this.offset = null;
   }
 
   now() {
@@ -142,4 +154,12 @@ export function shown(sample) {
   sample.__shown = true;
   const delay = epochMs() - sample.tw;
   if (stats.delays.length < 200000) stats.delays.push(delay);
+}
+
+// Record what a 3D view's frame drew: [epoch ms at the frame's start, the simulation time
+// drawn (s), the simulation time of the sample it was extrapolated from (s)]; the last
+// DRAWN frames (what the tests compare across the pages of one dome, and the benchmark).
+export function logFrame(wallMs, simTime, sampleTime) {
+  stats.drawn.push([wallMs, simTime, sampleTime]);
+  if (stats.drawn.length > DRAWN + 500) stats.drawn.splice(0, 500);
 }

@@ -9,7 +9,7 @@
 // Euler order YXZ: yaw = heading, roll about the local forward axis (+X, package roll,
 // left side up positive).
 import * as THREE from './vendor/three.module.min.js';
-import { LineGeometry, Link, SimClock, remember, shown, stats } from './common.js';
+import { LineGeometry, Link, SimClock, epochMs, logFrame, remember, shown, stats } from './common.js';
 import { DomeOutput, alignmentGrid } from './dome.js';
 
 const CHUNK = 100; // m of track per mesh chunk
@@ -22,6 +22,7 @@ const TRACK_PAST_BUFFER = 4; // m of rails drawn past the buffer stop
 const BUFFER_GAP = 1.5; // m from the front of a train standing at the end to the buffer stop
 const TREES = 14; // per chunk, on both sides
 const EYE = 2.7; // m, driver's eye above rail
+const EXTRAPOLATE = 1.0; // s: the longest the train is moved on past its newest sample
 const SKY = new THREE.Color(0x9cc2e6);
 const HORIZON = new THREE.Color(0xc9dcea);
 const GRASS = 0x587a3c;
@@ -439,10 +440,12 @@ export class View3D {
     this.camera.updateProjectionMatrix();
   }
 
-  // Position (m) and state now, extrapolated from the newest sample (at most 0.1 s).
+  // Position (m) and state now, extrapolated from the newest sample (at most EXTRAPOLATE
+  // s: a page that handles its messages late, between slow frames, still draws the
+  // simulation's present; a stream that stops leaves the train standing).
   extrapolated() {
     const d = this.state;
-    const dt = Math.min(Math.max(this.clock.now() - d.t, 0), 0.1);
+    const dt = Math.min(Math.max(this.clock.now() - d.t, 0), EXTRAPOLATE);
     const moving = d.flags & 2 ? 0 : dt; // not while paused (the train frozen)
     return { s: d.s + d.v * moving + 0.5 * d.a * moving * moving, dt: moving };
   }
@@ -461,12 +464,13 @@ export class View3D {
   // One frame. The sample drawn by the previous frame counts as shown now: its frame has
   // been drawn by the time the browser starts the next one (render only queues the work).
   frame() {
-    const now = performance.now();
+    const now = performance.now(), wall = epochMs();
     if (this.drawn) shown(this.drawn);
     this.resolution.frame(now);
     if (this.line && this.state) {
       const d = this.state;
       const { s, dt } = this.extrapolated();
+      logFrame(wall, d.t + dt, d.t);
       const body = d.body.slice();
       body[1] += body[4] * Math.min(dt, 0.05);
       this.track.update(s);
@@ -554,7 +558,7 @@ export async function startViewPage() {
     scenario: (m) => { view.reset(); loadScenario(m.config); },
     sample: (m) => { view.sample(m.d); remember(m.d); },
     reset: () => view.reset(),
-    run: (m) => showRun(m),
+    run: (m) => { if (m.state !== run.state) view.clock.resync(); showRun(m); },
   });
   window.railrideViewRun = () => ({ run, linkUp, lost: lost.hidden ? null : lost.textContent });
   setInterval(() => {
