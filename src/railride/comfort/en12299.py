@@ -94,10 +94,21 @@ class ComfortIndex:
         return asdict(self)
 
 
-def _weighted(a_w, name: str) -> np.ndarray:
+RECORD_EXPECTED = "expected a non-empty 1-D record of finite values"
+
+
+def _array(a_w, name: str) -> np.ndarray:
+    """A non-empty 1-D float array, its values not yet checked."""
     a = np.asarray(a_w, dtype=float)
-    if a.ndim != 1 or a.size == 0 or not np.all(np.isfinite(a)):
-        raise InputError("expected a non-empty 1-D record of finite values", key=name)
+    if a.ndim != 1 or a.size == 0:
+        raise InputError(RECORD_EXPECTED, key=name)
+    return a
+
+
+def _weighted(a_w, name: str) -> np.ndarray:
+    a = _array(a_w, name)
+    if not np.all(np.isfinite(a)):
+        raise InputError(RECORD_EXPECTED, key=name)
     return a
 
 
@@ -197,13 +208,22 @@ def continuous_comfort(
         )
     ends = np.arange(m, a.size + 1, k)
     if m % k == 0:  # a window of whole steps: sums of squares per step, then per window
-        steps = a[: (a.size // k) * k].reshape(-1, k)
-        per_step = np.einsum("ij,ij->i", steps, steps)
-        sums = np.lib.stride_tricks.sliding_window_view(per_step, m // k).sum(axis=1)
-        return ends / float(fs), np.sqrt(sums[: ends.size] / m)
+        return ends / float(fs), _cc_of_steps(_step_sums(a, k), m, k, ends.size)
     c = np.concatenate(([0.0], np.cumsum(a * a)))
     cc = np.sqrt(np.maximum(c[ends] - c[ends - m], 0.0) / m)
     return ends / float(fs), cc
+
+
+def _step_sums(a: np.ndarray, k: int) -> np.ndarray:
+    """Sum of squares of each whole step of ``k`` samples."""
+    steps = a[: (a.size // k) * k].reshape(-1, k)
+    return np.einsum("ij,ij->i", steps, steps)
+
+
+def _cc_of_steps(per_step: np.ndarray, m: int, k: int, count: int) -> np.ndarray:
+    """Cc of the first ``count`` windows of ``m`` samples (whole steps) from the step sums."""
+    sums = np.lib.stride_tricks.sliding_window_view(per_step, m // k).sum(axis=1)
+    return np.sqrt(sums[:count] / m)
 
 
 def _zones(rms_values: dict[str, np.ndarray], zone_blocks: int | None):
@@ -294,22 +314,95 @@ def mean_comfort(
 
     `variant` selects the Wb parameter set ("iso8041" default, or "en12299-coded").
     """
-    blocks = [
-        block_rms(
-            apply_weighting(
-                np.asarray(a, float),
-                fs,
-                FLOOR_WEIGHTING[axis],
-                variant if axis == "z" else "iso8041",
-                method,
-            ),
-            fs,
-        )
-        for axis, a in (("x", ax), ("y", ay), ("z", az))
-    ]
-    result = n_mv(*blocks, zone_blocks=zone_blocks)
+    result = floor_comfort(ax, ay, az, fs, variant, method, zone_blocks).n_mv
     result.name = f"N_MV (Wb {variant})"
     return result
+
+
+@dataclass
+class FloorComfort:
+    """The EN 12299 standard-method quantities of one floor record, x, y and z.
+
+    Attributes
+    ----------
+    a_w : dict of str to float
+        Axis → overall weighted rms (m/s²): x, y Wd; z Wb.
+    cc_t : ndarray, shape (n_cc,)
+        End of each Cc window (s), as in `continuous_comfort`.
+    cc : dict of str to ndarray, shape (n_cc,)
+        Axis → Cc (m/s²).
+    blocks : dict of str to ndarray, shape (n_blocks,)
+        Axis → 5 s rms sequence (m/s²), as in `block_rms`.
+    n_mv : ComfortIndex
+        N_MV of the three sequences (`n_mv`).
+    """
+
+    a_w: dict[str, float]
+    cc_t: np.ndarray
+    cc: dict[str, np.ndarray]
+    blocks: dict[str, np.ndarray]
+    n_mv: ComfortIndex
+
+
+def floor_comfort(
+    ax,
+    ay,
+    az,
+    fs: float,
+    variant: str = "iso8041",
+    method: str = "iir",
+    zone_blocks: int | None = ZONE_BLOCKS,
+) -> FloorComfort:
+    """a_w, Cc and N_MV of unweighted floor accelerations, each record weighted once.
+
+    The same numbers as `apply_weighting`, then `continuous_comfort`, `block_rms` and
+    `n_mv`, to rounding; when the 5 s window is whole 1 s steps (an integer rate) the
+    squares are summed once per step, and a_w, Cc and the 5 s rms are all made from
+    those sums.
+    """
+    m = _samples(BLOCK_S, fs, "block")
+    k = _samples(CC_STEP_S, fs, "step")
+    records = {axis: _array(a, f"a{axis}") for axis, a in (("x", ax), ("y", ay), ("z", az))}
+    sizes = {f"a{axis}": x.size for axis, x in records.items()}
+    if len(set(sizes.values())) != 1:
+        raise InputError(f"the three records differ in length: {sizes}", key="a")
+    a_w, cc, blocks = {}, {}, {}
+    cc_t = np.zeros(0)
+    for axis, x in records.items():
+        if x.size < m:
+            raise InputError(
+                f"record of {x.size} samples is shorter than one {BLOCK_S} s block", key=f"a{axis}"
+            )
+        with np.errstate(invalid="ignore", over="ignore"):  # a non-finite record is refused
+            weighted = apply_weighting(  # on its sum of squares, just below, without warnings
+                x, fs, FLOOR_WEIGHTING[axis], variant if axis == "z" else "iso8041", method
+            )
+            total, cc_t, cc[axis], blocks[axis] = _standard_sums(weighted, fs, m, k, f"a{axis}")
+        a_w[axis] = math.sqrt(total / x.size)
+    return FloorComfort(a_w, cc_t, cc, blocks, n_mv(*blocks.values(), zone_blocks=zone_blocks))
+
+
+def _standard_sums(
+    weighted: np.ndarray, fs: float, m: int, k: int, name: str
+) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """Sum of squares, Cc times and values, and 5 s rms of one weighted record.
+
+    A NaN or infinite sample of the unweighted record makes every later weighted sample,
+    and so the sum of squares, non-finite: the record is refused on that sum (one number)
+    instead of on every sample.
+    """
+    per_step = _step_sums(weighted, k) if m % k == 0 else np.zeros(0)
+    rest = weighted[per_step.size * k :]
+    total = float(per_step.sum() + rest @ rest)
+    if not math.isfinite(total):
+        raise InputError(RECORD_EXPECTED, key=name)
+    if m % k:  # windows that are not whole steps: from the samples
+        t, cc = continuous_comfort(weighted, fs)
+        return total, t, cc, block_rms(weighted, fs)
+    ends = np.arange(m, weighted.size + 1, k)
+    r = m // k
+    blocks = np.sqrt(per_step[: (weighted.size // m) * r].reshape(-1, r).sum(axis=1) / m)
+    return total, ends / float(fs), _cc_of_steps(per_step, m, k, ends.size), blocks
 
 
 def n_va(z_floor, y_seat, z_seat, x_back, zone_blocks: int | None = ZONE_BLOCKS) -> ComfortIndex:

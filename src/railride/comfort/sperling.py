@@ -16,6 +16,7 @@ returns the settings it used).
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -103,11 +104,26 @@ def weighting_b(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     >>> bool(abs(weighting_b(1.0) - by_hand) < 1e-15), float(weighting_b(0.0))
     (True, 0.0)
     """
-    f = np.asarray(f, dtype=float)
-    k = _gain(direction)
-    num = 1.911 * f**2 + (0.25 * f**2) ** 2
-    den = (1.0 - 0.277 * f**2) ** 2 + (1.563 * f - 0.0368 * f**3) ** 2
-    return k * np.sqrt(num / den)
+    return _gain(direction) * np.sqrt(_b_ratio(np.asarray(f, dtype=float)))
+
+
+def _b_ratio(f: np.ndarray) -> np.ndarray:
+    """(B(f)/k)² of eq. (18): (1.911 f² + (0.25 f²)²) / ((1 − 0.277 f²)² + (1.563 f − 0.0368 f³)²),
+    in Horner form with f² formed once."""
+    f2 = f * f
+    num = 0.0625 * f2
+    num += 1.911
+    num *= f2
+    low = -0.277 * f2
+    low += 1.0
+    low *= low
+    high = -0.0368 * f2
+    high += 1.563
+    high *= high
+    high *= f2
+    low += high
+    num /= low
+    return num
 
 
 def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
@@ -172,14 +188,45 @@ def amplitude_spectrum(
     >>> float(f[20]), round(float(amplitude[20]), 12)
     (2.0, 0.1)
     """
-    a = np.asarray(a, dtype=float)
-    n = a.size
-    w = signal.get_window(window, n, fftbins=True)
-    spectrum = np.abs(np.fft.rfft(a * w)) / w.sum()
-    spectrum[1:] *= 2.0
+    spectrum, gain = _spectrum(a, window)
+    n = np.size(a)
+    amplitude = np.abs(spectrum) / gain
+    amplitude[1:] *= 2.0
     if n % 2 == 0:
-        spectrum[-1] /= 2.0
-    return np.fft.rfftfreq(n, 1.0 / fs), spectrum
+        amplitude[-1] /= 2.0
+    return np.fft.rfftfreq(n, 1.0 / fs), amplitude
+
+
+def _spectrum(a: npt.ArrayLike, window: str) -> tuple[np.ndarray, float]:
+    """rfft of the windowed record and the window's sum (its coherent gain times n)."""
+    a = np.asarray(a, dtype=float)
+    if window == "boxcar":  # the rectangular window: no product, its sum is n
+        return np.fft.rfft(a), float(a.size)
+    w = signal.get_window(window, a.size, fftbins=True)
+    return np.fft.rfft(a * w), float(w.sum())
+
+
+def _band_lines(
+    a: npt.ArrayLike, fs: float, window: str, band: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies (Hz) and squared peak amplitudes ((m/s²)²) of the lines in ``band``.
+
+    The lines of `amplitude_spectrum`, squared from the real and imaginary parts of the
+    lines kept only (no modulus of every line).
+    """
+    spectrum, gain = _spectrum(a, window)
+    n = np.size(a)
+    step = 1.0 / (n * (1.0 / fs))  # the line spacing exactly as numpy.fft.rfftfreq makes it
+    lo, hi = _line_range(step, spectrum.size, band)
+    f = np.arange(lo, hi) * step
+    power = np.abs(spectrum[lo:hi])
+    power *= power
+    power *= (2.0 / gain) ** 2
+    if lo == 0 and hi > lo:  # the 0 Hz line is not doubled
+        power[0] /= 4.0
+    if n % 2 == 0 and hi == spectrum.size and hi > lo:  # nor the Nyquist line of an even record
+        power[-1] /= 4.0
+    return f, power
 
 
 def wz_lines_weighted(
@@ -226,11 +273,11 @@ def wz_lines_weighted(
     >>> result.record_s, result.line_spacing_hz
     (10.0, 0.1)
     """
-    f, amp = amplitude_spectrum(a, fs, window)
-    sel = _band(f, band)
-    wi = ((100.0 * amp[sel]) ** 2 * weighting_b(f[sel], direction) ** 2) ** EXPONENT
+    f, power = _band_lines(a, fs, window, band)
+    power *= 1.0e4 * _gain(direction) ** 2  # (100·A_i)²·k²: cm/s², B's gain
+    wi10 = (power * _b_ratio(f)) ** (10.0 * EXPONENT)  # W_i¹⁰ = ((100·A_i)²·B(f_i)²)^(10/6.67)
     return SperlingResult(
-        float(np.sum(wi**10) ** 0.1),
+        float(np.sum(wi10) ** 0.1),
         "per-line (B-weighted, seed 001)",
         direction,
         (band[0], band[1]),
@@ -279,11 +326,11 @@ def wz_lines_original(
     >>> bool(np.isclose(wz_lines_original(a, fs).wz, by_hand))
     True
     """
-    f, amp = amplitude_spectrum(a, fs, window)
-    sel = _band(f, band) & (f > 0.0)
-    wi = ORIGINAL_C_CM * ((100.0 * amp[sel]) ** 3 * correction_f(f[sel], direction) / f[sel]) ** 0.1
+    f, power = _band_lines(a, fs, window, band)
+    f, power = (f[1:], power[1:]) if f.size and f[0] == 0.0 else (f, power)
+    wi10 = ORIGINAL_C_CM**10 * (1.0e4 * power) ** 1.5 * correction_f(f, direction) / f  # W_i¹⁰
     return SperlingResult(
-        float(np.sum(wi**10) ** 0.1),
+        float(np.sum(wi10) ** 0.1),
         "per-line (original)",
         direction,
         (band[0], band[1]),
@@ -434,8 +481,24 @@ def _gain(direction: str) -> float:
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}") from None
 
 
-def _band(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+def _line_range(step: float, count: int, band: tuple[float, float]) -> tuple[int, int]:
+    """First and one-past-last line k (of ``count``, at k·step Hz) with low ≤ k·step ≤ high."""
+    low, high = _checked_band(band)
+    lo, hi = max(math.ceil(low / step) - 1, 0), min(math.floor(high / step) + 2, count)
+    while lo < count and lo * step < low:
+        lo += 1
+    while hi > lo and (hi - 1) * step > high:
+        hi -= 1
+    return lo, max(hi, lo)
+
+
+def _checked_band(band: tuple[float, float]) -> tuple[float, float]:
     low, high = band
     if not 0.0 <= low < high:
         raise ValueError(f"band must be 0 ≤ low < high Hz, got {band}")
+    return low, high
+
+
+def _band(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    low, high = _checked_band(band)
     return (f >= low) & (f <= high)
