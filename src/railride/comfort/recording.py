@@ -1,32 +1,39 @@
-"""Reading CSV recordings in chunks, with strict validation, and streaming them into a report.
+"""Streaming a CSV recording through the comfort report (`evaluate_recording`).
 
-`evaluate_recording` streams a CSV file (accelerations in m/s², optional time column in s) in
-chunks of bounded size through the quantities of `railride.comfort.report.comfort_report`, so
-a recording of hours gives the same numbers as the in-memory path. Bad input raises
-`InputError` naming the file, line and column; nothing is dropped silently (gaps are an
-error unless the gap policy "interpolate" is chosen).
+The file (accelerations in m/s², optional time column in s) is read in chunks of bounded
+size (`railride.comfort.recording_csv`) and fed through the quantities of
+`railride.comfort.report.comfort_report`, so a recording of hours gives the same numbers as
+the in-memory path, plus Sperling's Wz over consecutive records (`WzRecords`).
 """
 
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Iterator
-from dataclasses import dataclass
-from itertools import islice
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy import signal
 
 from railride.comfort import en12299, sperling
-from railride.comfort.report import AXES, ChannelStats, StreamingChannel, assemble
+from railride.comfort.en12299_index import duration_samples
+from railride.comfort.recording_csv import GAP_POLICIES, CsvLayout, read_csv_chunks
+from railride.comfort.report import ChannelStats, StreamingChannel, assemble
 from railride.errors import InputError
 
-TIME_NAMES = ("t", "time", "time_s", "t_s", "time [s]", "t [s]")
-AXIS_NAMES = {f"{p}{a}": a for a in AXES for p in ("", "a", "a_", "acc_", "acc")}
-GAP_POLICIES = ("error", "interpolate")
-RATE_TOLERANCE = 0.01  # relative disagreement allowed between --rate and the time column
-STEP_TOLERANCE = 0.5  # one time step may differ from 1/rate by this fraction (jitter)
+__all__ = [
+    "GAP_POLICIES",
+    "PSD_SEGMENT_S",
+    "SPERLING_DIRECTIONS",
+    "WZ_FAMILIES",
+    "WZ_RECORD_S",
+    "RecordingResult",
+    "WzRecords",
+    "evaluate_recording",
+    "read_csv_chunks",
+]
+
 PSD_SEGMENT_S = 10.0  # s, segment length of the spectra shown in plots
 WZ_RECORD_S = 10.0  # s, default record length of Wz: the shipped seed-001 scenarios' record
 SPERLING_DIRECTIONS = {"z": "vertical", "y": "lateral"}  # Sperling has no longitudinal form
@@ -35,321 +42,23 @@ WZ_FAMILIES = ("per_line_seed001", "per_line_original", "integral")
 
 @dataclass
 class RecordingResult:
-    """Report of a recording plus the series the plots need."""
+    """Report of a recording plus the series the plots need.
 
-    report: dict
+    Attributes
+    ----------
+    report : dict
+        The JSON-ready report (`railride.comfort.report.comfort_report`'s, plus "source",
+        "gaps_filled" and each y and z channel's "sperling").
+    cc : dict of str to (ndarray, ndarray)
+        Channel → (window end times (s), Cc (m/s²)).
+    psd : dict of str to (ndarray, ndarray)
+        Channel → (frequencies (Hz), one-sided PSD ((m/s²)²/Hz)), Hann segments of
+        `PSD_SEGMENT_S`; channels shorter than one segment are absent.
+    """
+
+    report: dict[str, Any]
     cc: dict[str, tuple[np.ndarray, np.ndarray]]
     psd: dict[str, tuple[np.ndarray, np.ndarray]]
-
-
-@dataclass
-class CsvLayout:
-    """Columns of a CSV recording: names, which is time, which are evaluated and on which axis."""
-
-    names: list[str]
-    has_header: bool
-    time_index: int | None
-    channels: dict[str, int]
-    axes: dict[str, str]
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
-
-
-def _layout(path: str, first_line: str, columns: str | None, time_column: str | None) -> CsvLayout:
-    cells = [c.strip() for c in first_line.rstrip("\r\n").split(",")]
-    has_header = not all(_is_number(c) for c in cells)
-    names = cells if has_header else [str(i + 1) for i in range(len(cells))]
-    if len(set(names)) != len(names):
-        raise InputError("duplicate column names in the header", source=path, key="line 1")
-    lower = [n.lower() for n in names]
-    if time_column is not None:
-        if time_column not in names:
-            raise InputError(
-                f"no time column {time_column!r}; columns are {names}",
-                source=path,
-                key="--time-column",
-            )
-        time_index = names.index(time_column)
-    else:
-        time_index = next((i for i, n in enumerate(lower) if n in TIME_NAMES), None)
-    if columns:
-        items = [c.strip() for c in columns.split(",") if c.strip()]
-        pairs = [item.split("=", 1) if "=" in item else [item, None] for item in items]
-        if any(axis is None for _, axis in pairs) and len(pairs) > 3:
-            raise InputError(
-                "more than three columns: give each an axis as name=x|y|z",
-                source=path,
-                key="--columns",
-            )
-        pairs = [(n, axis or AXES[i]) for i, (n, axis) in enumerate(pairs)]
-    else:
-        rest = [n for i, n in enumerate(names) if i != time_index]
-        known = {n: AXIS_NAMES.get(n.lower()) for n in rest}
-        if all(known.values()) and len(set(known.values())) == len(rest):
-            pairs = list(known.items())
-        elif len(rest) <= 3:
-            pairs = [(n, AXES[i]) for i, n in enumerate(rest)]
-        else:
-            raise InputError(
-                f"{len(rest)} data columns; choose with --columns name=x,…",
-                source=path,
-                key="--columns",
-            )
-    channels, axes = {}, {}
-    for name, axis in pairs:
-        if name not in names:
-            raise InputError(
-                f"no column {name!r}; columns are {names}", source=path, key="--columns"
-            )
-        if name in channels:
-            raise InputError(f"column {name!r} is given twice", source=path, key="--columns")
-        if time_index is not None and names.index(name) == time_index:
-            raise InputError(
-                f"column {name!r} is the time column (s), not an acceleration; "
-                "give --time-column if another column holds time",
-                source=path,
-                key="--columns",
-            )
-        if axis not in AXES:
-            raise InputError(
-                f"axis {axis!r} of column {name!r} is not one of {AXES}",
-                source=path,
-                key="--columns",
-            )
-        channels[name], axes[name] = names.index(name), axis
-    return CsvLayout(names, has_header, time_index, channels, axes)
-
-
-def _parse(path: str, lines: list[str], first_line_no: int, layout: CsvLayout) -> np.ndarray:
-    """Float array (rows × used columns) of CSV lines; empty and 'nan' cells become NaN."""
-    used = ([layout.time_index] if layout.time_index is not None else []) + list(
-        layout.channels.values()
-    )
-    width = len(layout.names)
-    try:
-        data = np.loadtxt(lines, delimiter=",", usecols=used, ndmin=2, dtype=float)
-        if not np.isinf(data).any() and all(ln.count(",") == width - 1 for ln in lines):
-            return data
-    except ValueError:
-        pass
-    rows = []
-    for offset, line in enumerate(lines):
-        cells = line.rstrip("\r\n").split(",")
-        where = f"line {first_line_no + offset}"
-        if len(cells) != width:
-            raise InputError(f"{len(cells)} fields, expected {width}", source=path, key=where)
-        row = []
-        for j in used:
-            cell = cells[j].strip()
-            if cell == "" or cell.lower() == "nan":
-                row.append(math.nan)
-            elif _is_number(cell) and math.isfinite(float(cell)):
-                row.append(float(cell))
-            else:
-                raise InputError(
-                    f"column {layout.names[j]!r}: {cell!r} is not a finite number "
-                    f"(acceleration in m/s², time in s)",
-                    source=path,
-                    key=where,
-                )
-        rows.append(row)
-    return np.array(rows, dtype=float).reshape(len(lines), len(used))
-
-
-def read_csv_chunks(
-    path: str,
-    rate: float | None = None,
-    columns: str | None = None,
-    time_column: str | None = None,
-    gaps: str = "error",
-    max_gap: float = 1.0,
-    chunk_rows: int = 100_000,
-    progress=None,
-) -> Iterator[tuple[CsvLayout, float, dict[str, np.ndarray], dict[str, int]]]:
-    """Validated chunks of a CSV recording: yields (layout, fs, {channel: values}, filled).
-
-    rate: sampling rate in Hz; optional when a time column exists (then its first steps
-    give it). The time column must increase, agree with `rate` within 1 % overall and each
-    step within 50 %. gaps: "error" (any empty/NaN cell is an error) or "interpolate"
-    (linear across gaps of at most `max_gap` s; `filled` counts the filled cells per channel).
-    `progress(bytes_read)` is called after each chunk.
-    """
-    if gaps not in GAP_POLICIES:
-        raise InputError(
-            f"unknown gap policy {gaps!r}; expected one of {GAP_POLICIES}", key="--gaps"
-        )
-    if rate is not None and not (math.isfinite(rate) and rate > 0):
-        raise InputError(f"must be a positive number of Hz, got {rate}", key="--rate")
-    if not (math.isfinite(max_gap) and max_gap >= 0):
-        raise InputError(f"must be a number of seconds >= 0, got {max_gap}", key="--max-gap")
-    if os.path.isdir(path):
-        raise InputError("is a folder; expected a CSV file", source=path)
-    if not os.path.isfile(path):
-        raise InputError("no such file", source=path)
-    try:
-        yield from _read_chunks(
-            path, rate, columns, time_column, gaps, max_gap, chunk_rows, progress
-        )
-    except UnicodeDecodeError as exc:
-        raise InputError(
-            f"not UTF-8 text (byte {exc.start} of a chunk); expected a CSV file", source=path
-        ) from None
-
-
-def _read_chunks(path, rate, columns, time_column, gaps, max_gap, chunk_rows, progress):
-    with open(path, encoding="utf-8", newline="") as fh:
-        first = fh.readline()
-        if not first.strip():
-            raise InputError("empty file (or empty first line)", source=path, key="line 1")
-        layout = _layout(path, first, columns, time_column)
-        line_no, read = (2, len(first)) if layout.has_header else (1, 0)
-        pending = [] if layout.has_header else [first]
-        fs, t_first, t_last, n_done = rate, None, None, 0
-        anchor, carry = None, np.zeros((0, len(layout.channels)))
-        carry_line, filled = line_no, dict.fromkeys(layout.channels, 0)
-        while True:
-            new = list(islice(fh, chunk_rows))
-            lines = pending + new
-            k = len(lines)
-            while k and not lines[k - 1].strip():
-                k -= 1  # trailing blank lines wait until we know whether data follows
-            lines, pending = lines[:k], (lines[k:] if new else [])
-            blank = [i for i, ln in enumerate(lines) if not ln.strip()]
-            if blank:
-                raise InputError(
-                    "empty line inside the data", source=path, key=f"line {line_no + blank[0]}"
-                )
-            eof = not new
-            first_row = carry_line if len(carry) else line_no
-            data = carry
-            if lines:
-                read += sum(len(ln) for ln in lines)
-                block = _parse(path, lines, line_no, layout)
-                if layout.time_index is not None:
-                    t, block = block[:, 0], block[:, 1:]
-                    fs, t_first, t_last = _check_time(path, t, line_no, fs, t_first, t_last, n_done)
-                elif fs is None:
-                    raise InputError(
-                        "no time column: give the sampling rate (--rate)", source=path, key="--rate"
-                    )
-                n_done += len(lines)
-                data = np.vstack((carry, block))
-            if fs is None:
-                raise InputError("no data rows", source=path)
-            data, carry, anchor = _fill_gaps(
-                path, data, first_row, layout, gaps, max_gap, fs, anchor, filled, eof
-            )
-            carry_line = first_row + len(data)
-            line_no += len(lines)
-            if data.size:
-                yield (
-                    layout,
-                    float(fs),
-                    {n: data[:, i].copy() for i, n in enumerate(layout.channels)},
-                    filled,
-                )
-            if progress is not None:
-                progress(read)
-            if eof:
-                return
-
-
-def _check_time(path, t, line_no, fs, t_first, t_last, n_done):
-    if np.isnan(t).any():
-        bad = int(np.flatnonzero(np.isnan(t))[0])
-        raise InputError("empty or NaN time value", source=path, key=f"line {line_no + bad}")
-    prev = np.concatenate(([t_last], t)) if t_last is not None else t
-    dt = np.diff(prev)
-    offset = 0 if t_last is not None else 1
-    if (dt <= 0).any():
-        bad = int(np.flatnonzero(dt <= 0)[0]) + offset
-        raise InputError(
-            f"time column does not increase ({prev[bad - offset]} then {prev[bad - offset + 1]} s)",
-            source=path,
-            key=f"line {line_no + bad}",
-        )
-    if fs is None:
-        if dt.size == 0:
-            raise InputError("cannot infer the rate from one sample; give --rate", source=path)
-        fs = 1.0 / float(np.median(dt))
-    step = 1.0 / fs
-    off = np.abs(dt - step) > STEP_TOLERANCE * step
-    if off.any():
-        bad = int(np.flatnonzero(off)[0]) + offset
-        raise InputError(
-            f"time step {dt[bad - offset]:.6g} s disagrees with the rate "
-            f"{fs:g} Hz (step {step:.6g} s): missing samples?",
-            source=path,
-            key=f"line {line_no + bad}",
-        )
-    t_first = t[0] if t_first is None else t_first
-    n = n_done + t.size
-    if n > 1:
-        mean_rate = (n - 1) / (t[-1] - t_first)
-        if abs(mean_rate / fs - 1.0) > RATE_TOLERANCE:
-            raise InputError(
-                f"time column gives a mean rate of {mean_rate:.6g} Hz, the given rate is {fs:g} Hz",
-                source=path,
-                key=f"line {line_no + t.size - 1}",
-            )
-    return fs, t_first, t[-1]
-
-
-def _fill_gaps(path, data, first_line, layout, gaps, max_gap, fs, anchor, filled, eof):
-    """Interpolate (or reject) NaN cells; rows after the last complete row wait in `carry`."""
-    names = list(layout.channels)
-    nan = np.isnan(data)
-    if not nan.any():
-        return data, data[:0], (data[-1] if len(data) else anchor)
-    if gaps == "error":
-        r, c = np.argwhere(nan)[0]
-        raise InputError(
-            f"column {names[c]!r} is empty or NaN; use the gap policy 'interpolate' to fill gaps",
-            source=path,
-            key=f"line {first_line + r}",
-        )
-    complete = np.flatnonzero(~nan.any(axis=1))
-    last = int(complete[-1]) if complete.size else -1
-    if eof and last < len(data) - 1:
-        r, c = np.argwhere(nan[last + 1 :])[0]
-        raise InputError(
-            f"column {names[c]!r}: gap at the end of the record cannot be interpolated",
-            source=path,
-            key=f"line {first_line + last + 1 + r}",
-        )
-    head, carry = data[: last + 1].copy(), data[last + 1 :]
-    for c, name in enumerate(names):
-        col = head[:, c]
-        bad = np.isnan(col)
-        if not bad.any():
-            continue
-        idx = np.arange(col.size)
-        if anchor is None and bad[0]:
-            raise InputError(
-                f"column {name!r}: gap at the start of the record cannot be interpolated",
-                source=path,
-                key=f"line {first_line}",
-            )
-        x_known = np.concatenate(([-1], idx[~bad])) if anchor is not None else idx[~bad]
-        y_known = np.concatenate(([anchor[c]], col[~bad])) if anchor is not None else col[~bad]
-        steps = np.diff(x_known)
-        j = int(np.argmax(steps))
-        if (steps[j] - 1) / fs > max_gap:
-            raise InputError(
-                f"column {name!r}: gap of {steps[j] - 1} samples exceeds the "
-                f"maximum of {max_gap} s",
-                source=path,
-                key=f"line {first_line + x_known[j] + 1}",
-            )
-        col[bad] = np.interp(idx[bad], x_known, y_known)
-        filled[name] += int(bad.sum())
-    return head, carry, (head[-1] if len(head) else anchor)
 
 
 class WzRecords:
@@ -360,9 +69,9 @@ class WzRecords:
 
     def __init__(self, direction: str, fs: float, record_s: float):
         self.direction, self.fs = direction, fs
-        self.n = en12299._samples(record_s, fs, "--wz-record")
+        self.n = duration_samples(record_s, fs, "--wz-record")
         self.held = np.zeros(0)
-        self.records: list[dict] = []
+        self.records: list[dict[str, Any]] = []
 
     def process(self, x: np.ndarray) -> None:
         buf = np.concatenate((self.held, x))
@@ -374,7 +83,7 @@ class WzRecords:
     def _evaluate(self, a: np.ndarray) -> None:
         self.records.append(sperling.wz_families(a - a.mean(), self.fs, self.direction))
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """Max and mean of each family over the records, each record's values, the bands,
         the record length and line spacing, and the seconds not evaluated."""
         unused = self.held.size
@@ -383,7 +92,7 @@ class WzRecords:
             n, unused = self.held.size, 0
         else:
             n = self.n
-        out = {
+        out: dict[str, Any] = {
             "direction": self.direction,
             "record_s": n / self.fs,
             "records": len(self.records),
@@ -414,7 +123,7 @@ def evaluate_recording(
     wb_variant: str = "iso8041",
     zone_blocks: int | None = en12299.ZONE_BLOCKS,
     chunk_rows: int = 100_000,
-    progress=None,
+    progress: Callable[[int], object] | None = None,
     wz_record_s: float = WZ_RECORD_S,
 ) -> RecordingResult:
     """Stream a CSV recording (m/s², optional time column in s) through the comfort report.
@@ -429,8 +138,8 @@ def evaluate_recording(
         )
     streams: dict[str, StreamingChannel] = {}
     wz: dict[str, WzRecords] = {}
-    psd: dict[str, list] = {}
-    fs, rows = rate, 0
+    psd: dict[str, _Spectrum] = {}
+    fs, rows = 0.0, 0
     filled: dict[str, int] = {}
     try:
         for layout, fs, chunk, filled in read_csv_chunks(  # noqa: B007 (the last count is reported)
@@ -467,16 +176,47 @@ def evaluate_recording(
             set(report["unverified"]) | {"Sperling rating scale (comfort.md §1.7)"}
         )
     report["gaps_filled"] = dict(filled)
-    spectra = {}
-    for name, (total, count, _, nseg) in psd.items():
-        if count:
-            scale = 2.0 / (fs * np.sum(np.hanning(nseg) ** 2) * count)
-            spectra[name] = (np.fft.rfftfreq(nseg, 1.0 / fs), total * scale)
+    spectra = {name: sp.density(fs) for name, sp in psd.items() if sp.count}
     cc = {n: (np.array(s.st.cc_t), np.array(s.st.cc)) for n, s in streams.items()}
     return RecordingResult(report, cc, spectra)
 
 
-def _stream(streams, psd, wz, layout, fs, chunk, wb_variant, wz_record_s) -> None:
+@dataclass
+class _Spectrum:
+    """Sum of the squared Hann-windowed spectra of one channel's whole segments so far."""
+
+    nseg: int
+    total: np.ndarray
+    count: int = 0
+    held: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def add(self, x: np.ndarray) -> None:
+        buf = np.concatenate((self.held, x))
+        whole = buf.size // self.nseg
+        if whole:
+            segs = signal.detrend(
+                buf[: whole * self.nseg].reshape(whole, self.nseg), type="constant"
+            )
+            self.total += np.sum(np.abs(np.fft.rfft(segs * np.hanning(self.nseg))) ** 2, axis=0)
+            self.count += whole
+        self.held = buf[whole * self.nseg :]
+
+    def density(self, fs: float) -> tuple[np.ndarray, np.ndarray]:
+        """Frequencies (Hz) and the one-sided PSD ((m/s²)²/Hz), the mean over the segments."""
+        scale = 2.0 / (fs * np.sum(np.hanning(self.nseg) ** 2) * self.count)
+        return np.fft.rfftfreq(self.nseg, 1.0 / fs), self.total * scale
+
+
+def _stream(
+    streams: dict[str, StreamingChannel],
+    psd: dict[str, _Spectrum],
+    wz: dict[str, WzRecords],
+    layout: CsvLayout,
+    fs: float,
+    chunk: dict[str, np.ndarray],
+    wb_variant: str,
+    wz_record_s: float,
+) -> None:
     """Feed one chunk into the channels' streaming statistics, Wz records and spectra."""
     if not streams:
         nseg = 2 ** int(math.log2(max(PSD_SEGMENT_S * fs, 16)))
@@ -485,17 +225,9 @@ def _stream(streams, psd, wz, layout, fs, chunk, wb_variant, wz_record_s) -> Non
             streams[name] = StreamingChannel(st, fs, wb_variant)
             if axis in SPERLING_DIRECTIONS:
                 wz[name] = WzRecords(SPERLING_DIRECTIONS[axis], fs, wz_record_s)
-            psd[name] = [np.zeros(nseg // 2 + 1), 0, np.zeros(0), nseg]
+            psd[name] = _Spectrum(nseg, np.zeros(nseg // 2 + 1))
     for name, x in chunk.items():
         streams[name].process(x)
         if name in wz:
             wz[name].process(x)
-        acc = psd[name]
-        buf = np.concatenate((acc[2], x))
-        nseg = acc[3]
-        whole = buf.size // nseg
-        if whole:
-            segs = signal.detrend(buf[: whole * nseg].reshape(whole, nseg), type="constant")
-            acc[0] += np.sum(np.abs(np.fft.rfft(segs * np.hanning(nseg))) ** 2, axis=0)
-            acc[1] += whole
-        acc[2] = buf[whole * nseg :]
+        psd[name].add(x)

@@ -9,12 +9,16 @@ lists every unverified constant that entered a report.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy import signal
 
 from railride.comfort import en12299, iso2631
+from railride.comfort.en12299_index import duration_samples
 from railride.comfort.weighting import WeightingFilter, apply_weighting, canonical_name
 from railride.errors import InputError
 
@@ -40,14 +44,14 @@ class ChannelStats:
     mtvv_lin: float = 0.0
     mtvv_exp: float = 0.0
     msdv_sum2: float = 0.0
-    cc_t: list = field(default_factory=list)
-    cc: list = field(default_factory=list)
-    blocks: list = field(default_factory=list)
+    cc_t: list[float] = field(default_factory=list)
+    cc: list[float] = field(default_factory=list)
+    blocks: list[float] = field(default_factory=list)
 
 
-def _summary(st: ChannelStats, fs: float, variant: str) -> dict:
+def _summary(st: ChannelStats, fs: float, variant: str) -> dict[str, Any]:
     a_w = math.sqrt(st.sum2 / st.n)
-    out = {
+    out: dict[str, Any] = {
         "axis": st.axis,
         "weighting": st.weighting,
         "variant": variant if st.weighting == "Wb" else "iso8041",
@@ -73,10 +77,10 @@ def _summary(st: ChannelStats, fs: float, variant: str) -> dict:
 
 def assemble(
     stats: dict[str, ChannelStats], fs: float, variant: str, zone_blocks: int | None
-) -> dict:
+) -> dict[str, Any]:
     channels = {name: _summary(st, fs, variant) for name, st in stats.items()}
     unverified = [en12299.UNVERIFIED["cc_step"]]
-    report = {
+    report: dict[str, Any] = {
         "fs": fs,
         "channels": channels,
         "conventions": {
@@ -106,7 +110,8 @@ def assemble(
         if n_blocks == 0:
             report["n_mv"] = {"reason": "record shorter than one 5 s block"}
         else:
-            index = en12299.n_mv(*[b[:n_blocks] for b in blocks], zone_blocks=zones)
+            x, y, z = (b[:n_blocks] for b in blocks)
+            index = en12299.n_mv(x, y, z, zones)
             report["n_mv"] = index.to_dict() | {
                 "rating": [en12299.comfort_scale(v) for v in index.values],
                 "zone": "5 min zones" if zones else "whole record as one zone",
@@ -122,7 +127,7 @@ def assemble(
     return report
 
 
-def _check_axes(names, axes: dict[str, str]) -> None:
+def _check_axes(names: Iterable[str], axes: Mapping[str, str]) -> None:
     for name in names:
         if name not in axes:
             raise InputError(
@@ -135,15 +140,15 @@ def _check_axes(names, axes: dict[str, str]) -> None:
 
 
 def comfort_report(
-    channels: dict[str, np.ndarray],
+    channels: Mapping[str, npt.ArrayLike],
     fs: float,
-    axes: dict[str, str],
+    axes: Mapping[str, str],
     *,
     wb_variant: str = "iso8041",
     weightings: dict[str, str] | None = None,
     method: str = "iir",
     zone_blocks: int | None = en12299.ZONE_BLOCKS,
-) -> dict:
+) -> dict[str, Any]:
     """Ride-comfort report of accelerations held in memory; JSON-serialisable dict.
 
     channels: name -> 1-D acceleration in m/s² (unweighted), all sampled at `fs` Hz.
@@ -193,8 +198,8 @@ class StreamingChannel:
         )
         self.wf = WeightingFilter("Wf", fs) if st.axis == "z" else None
         self.m1 = iso2631.window_samples(iso2631.RUNNING_RMS_TAU, fs)
-        self.m5 = en12299._samples(en12299.BLOCK_S, fs, "block")
-        self.k = en12299._samples(en12299.CC_STEP_S, fs, "step")
+        self.m5 = duration_samples(en12299.BLOCK_S, fs, "block")
+        self.k = duration_samples(en12299.CC_STEP_S, fs, "step")
         self.alpha = 1.0 - math.exp(-1.0 / (iso2631.RUNNING_RMS_TAU * fs))
         self.exp_zi = np.zeros(1)
         self.tail = np.zeros(0)

@@ -11,18 +11,39 @@ Integral family (integrates a weighted peak-amplitude density):
 
 Accelerations are in m/s², the sampling rate ``fs`` in Hz. The per-line results depend
 on the line spacing, i.e. on the record length: fix it and report it (every function
-returns the settings it used).
+returns the settings it used). The spectral lines are made in `railride.comfort.spectrum`
+(`amplitude_spectrum` is given here too).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 from scipy import signal
+
+from railride.comfort.spectrum import amplitude_spectrum, band_lines, band_mask
+
+__all__ = [
+    "EXPONENT",
+    "INTEGRAL_BAND",
+    "K_LATERAL",
+    "K_VERTICAL",
+    "LINES_BAND",
+    "ORIGINAL_C_CM",
+    "RATINGS",
+    "SperlingResult",
+    "amplitude_spectrum",
+    "correction_f",
+    "rating",
+    "weighting_b",
+    "wz_families",
+    "wz_integral",
+    "wz_lines_original",
+    "wz_lines_weighted",
+]
 
 K_VERTICAL = 0.588  # Sperling B(f) gain, vertical (seed 001 eq. 18; comfort.md §1.2)
 K_LATERAL = 0.737  # lateral (seed 001 eq. 18; janiex; comfpy uses 1.25·0.588 = 0.735)
@@ -153,82 +174,6 @@ def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     return np.where(f < 5.4, 0.8 * f**2, np.where(f < 26.0, 650.0 / f**2, 1.0))
 
 
-def amplitude_spectrum(
-    a: npt.ArrayLike, fs: float, window: str = "boxcar"
-) -> tuple[np.ndarray, np.ndarray]:
-    """Single-sided peak-amplitude spectrum of the whole record.
-
-    The window's coherent gain is divided out, so a sine on a line shows its peak
-    amplitude. Use "boxcar" for transients that start and end inside the record (a
-    tapering window would suppress them), "hann" for stationary records.
-
-    Parameters
-    ----------
-    a : array_like, shape (n,)
-        Acceleration record (m/s²).
-    fs : float
-        Sampling rate (Hz).
-    window : str, default "boxcar"
-        A `scipy.signal.get_window` name.
-
-    Returns
-    -------
-    f : ndarray, shape (n // 2 + 1,)
-        Line frequencies (Hz), spacing fs/n.
-    A : ndarray, shape (n // 2 + 1,)
-        Peak amplitude of each line (m/s²).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> fs = 200.0
-    >>> t = np.arange(2000) / fs  # 10 s
-    >>> a = 0.1 * np.sin(2 * np.pi * 2.0 * t)  # 0.1 m/s² at 2 Hz, on a spectral line
-    >>> f, amplitude = amplitude_spectrum(a, fs)
-    >>> float(f[20]), round(float(amplitude[20]), 12)
-    (2.0, 0.1)
-    """
-    spectrum, gain = _spectrum(a, window)
-    n = np.size(a)
-    amplitude = np.abs(spectrum) / gain
-    amplitude[1:] *= 2.0
-    if n % 2 == 0:
-        amplitude[-1] /= 2.0
-    return np.fft.rfftfreq(n, 1.0 / fs), amplitude
-
-
-def _spectrum(a: npt.ArrayLike, window: str) -> tuple[np.ndarray, float]:
-    """rfft of the windowed record and the window's sum (its coherent gain times n)."""
-    a = np.asarray(a, dtype=float)
-    if window == "boxcar":  # the rectangular window: no product, its sum is n
-        return np.fft.rfft(a), float(a.size)
-    w = signal.get_window(window, a.size, fftbins=True)
-    return np.fft.rfft(a * w), float(w.sum())
-
-
-def _band_lines(
-    a: npt.ArrayLike, fs: float, window: str, band: tuple[float, float]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Frequencies (Hz) and squared peak amplitudes ((m/s²)²) of the lines in ``band``.
-
-    The lines of `amplitude_spectrum`, squared from the real and imaginary parts of the
-    lines kept only (no modulus of every line).
-    """
-    spectrum, gain = _spectrum(a, window)
-    n = np.size(a)
-    step = 1.0 / (n * (1.0 / fs))  # the line spacing exactly as numpy.fft.rfftfreq makes it
-    lo, hi = _line_range(step, spectrum.size, band)
-    f = np.arange(lo, hi) * step
-    power = np.abs(spectrum[lo:hi])
-    power *= power
-    power *= (2.0 / gain) ** 2
-    if lo == 0 and hi > lo:  # the 0 Hz line is not doubled
-        power[0] /= 4.0
-    if n % 2 == 0 and hi == spectrum.size and hi > lo:  # nor the Nyquist line of an even record
-        power[-1] /= 4.0
-    return f, power
-
-
 def wz_lines_weighted(
     a: npt.ArrayLike,
     fs: float,
@@ -273,7 +218,7 @@ def wz_lines_weighted(
     >>> result.record_s, result.line_spacing_hz
     (10.0, 0.1)
     """
-    f, power = _band_lines(a, fs, window, band)
+    f, power = band_lines(a, fs, window, band)
     power *= 1.0e4 * _gain(direction) ** 2  # (100·A_i)²·k²: cm/s², B's gain
     wi10 = (power * _b_ratio(f)) ** (10.0 * EXPONENT)  # W_i¹⁰ = ((100·A_i)²·B(f_i)²)^(10/6.67)
     return SperlingResult(
@@ -326,7 +271,7 @@ def wz_lines_original(
     >>> bool(np.isclose(wz_lines_original(a, fs).wz, by_hand))
     True
     """
-    f, power = _band_lines(a, fs, window, band)
+    f, power = band_lines(a, fs, window, band)
     f, power = (f[1:], power[1:]) if f.size and f[0] == 0.0 else (f, power)
     wi10 = ORIGINAL_C_CM**10 * (1.0e4 * power) ** 1.5 * correction_f(f, direction) / f  # W_i¹⁰
     return SperlingResult(
@@ -388,7 +333,7 @@ def wz_integral(
         nper = min(a.size, int(round(segment * fs)))
         f, psd = signal.welch(a, fs, window="hann", nperseg=nper, detrend=False)
         window = f"hann, {nper / fs:g} s segments, 50 % overlap"
-    sel = _band(f, band)
+    sel = band_mask(f, band)
     df = fs / nper
     total = 2.0 * 1.0e4 * np.sum(psd[sel] * weighting_b(f[sel], direction) ** 2) * df
     return SperlingResult(
@@ -479,26 +424,3 @@ def _gain(direction: str) -> float:
         ]
     except KeyError:
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}") from None
-
-
-def _line_range(step: float, count: int, band: tuple[float, float]) -> tuple[int, int]:
-    """First and one-past-last line k (of ``count``, at k·step Hz) with low ≤ k·step ≤ high."""
-    low, high = _checked_band(band)
-    lo, hi = max(math.ceil(low / step) - 1, 0), min(math.floor(high / step) + 2, count)
-    while lo < count and lo * step < low:
-        lo += 1
-    while hi > lo and (hi - 1) * step > high:
-        hi -= 1
-    return lo, max(hi, lo)
-
-
-def _checked_band(band: tuple[float, float]) -> tuple[float, float]:
-    low, high = band
-    if not 0.0 <= low < high:
-        raise ValueError(f"band must be 0 ≤ low < high Hz, got {band}")
-    return low, high
-
-
-def _band(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
-    low, high = _checked_band(band)
-    return (f >= low) & (f <= high)
