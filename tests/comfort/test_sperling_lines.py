@@ -7,6 +7,7 @@ import pytest
 from scipy import signal
 
 from railride.comfort import sperling
+from railride.errors import InputError
 
 RTOL = 1e-12
 
@@ -93,9 +94,16 @@ def test_band_edges_on_lines_are_kept_and_the_nyquist_line_is_not_doubled():
     assert got == pytest.approx((100 * 0.2 * eq18(np.array(100.0), 0.588)) ** (2 / 6.67), rel=1e-9)
 
 
-def test_a_band_without_lines_gives_zero_and_a_bad_band_is_refused():
+def test_a_band_without_lines_gives_zero_and_a_bad_band_or_direction_is_refused():
     a = np.random.default_rng(1).standard_normal(2000)
     assert sperling.wz_lines_weighted(a, 200.0, band=(0.31, 0.39)).wz == 0.0
     assert sperling.wz_lines_original(a, 200.0, band=(0.0, 0.05)).wz == 0.0  # the 0 Hz line only
-    with pytest.raises(ValueError, match="band must be"):
-        sperling.wz_lines_weighted(a, 200.0, band=(25.0, 2.0))
+    for call, text in (
+        (lambda: sperling.wz_lines_weighted(a, 200.0, band=(25.0, 2.0)), "band: band must be"),
+        (lambda: sperling.wz_lines_original(a, 200.0, band=(-1.0, 2.0)), "band: band must be"),
+        (lambda: sperling.wz_integral(a, 200.0, "x"), "direction: direction must be"),
+        (lambda: sperling.weighting_b(1.0, "roll"), "direction: direction must be"),
+    ):
+        with pytest.raises(InputError) as caught:
+            call()
+        assert str(caught.value).startswith(text)

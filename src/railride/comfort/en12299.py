@@ -121,6 +121,11 @@ def block_rms(a_w: npt.ArrayLike, fs: float, block: float = BLOCK_S) -> np.ndarr
         A record that is not finite, 1-D and non-empty, a bad rate, or one shorter than a
         block.
 
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (5 s rms values of the mean comfort methods).
+
     Examples
     --------
     >>> import numpy as np
@@ -166,6 +171,11 @@ def continuous_comfort(
     ------
     InputError
         A bad record or rate, or a record shorter than the window.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (continuous comfort Cc).
 
     Examples
     --------
@@ -229,6 +239,11 @@ def n_mv(
     InputError
         Sequences of different lengths, or fewer blocks than one zone.
 
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (mean comfort, standard method N_MV).
+
     Examples
     --------
     Constant rms 0.1, 0.2, 0.2 m/s² for 5 min: 6·√(0.01 + 0.04 + 0.04) = 1.8.
@@ -261,9 +276,48 @@ def mean_comfort(
     method: str = "iir",
     zone_blocks: int | None = ZONE_BLOCKS,
 ) -> ComfortIndex:
-    """N_MV from unweighted floor accelerations x, y, z (m/s²) sampled at `fs` Hz.
+    """N_MV from unweighted floor accelerations: `floor_comfort`'s index, named by its Wb.
 
-    `variant` selects the Wb parameter set ("iso8041" default, or "en12299-coded").
+    Parameters
+    ----------
+    ax, ay, az : array_like, shape (n,)
+        Unweighted floor accelerations x, y, z (m/s²), one length.
+    fs : float
+        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
+    variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        The Wb parameter set of z (x and y are Wd in both).
+    method : {"iir", "fft"}, default "iir"
+        As in `railride.comfort.weighting.apply_weighting`.
+    zone_blocks : int or None, default 60
+        5 s blocks per evaluation zone; None: the whole record as one zone.
+
+    Returns
+    -------
+    ComfortIndex
+        N_MV per zone, named "N_MV (Wb <variant>)".
+
+    Raises
+    ------
+    InputError
+        As `floor_comfort`.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (mean comfort, standard method). ISO 8041-1:2017, Human response to vibration —
+    Measuring instrumentation — Part 1: General purpose vibration meters (Wb, Wd).
+
+    Examples
+    --------
+    Three floor sines for 5 min, one zone:
+
+    >>> import numpy as np
+    >>> fs = 200.0
+    >>> t = np.arange(int(300 * fs)) / fs
+    >>> ax, ay, az = (a * np.sin(2 * np.pi * f * t) for a, f in ((0.2, 1.0), (0.3, 2.0), (0.4, 5.0)))
+    >>> index = mean_comfort(ax, ay, az, fs)
+    >>> index.name, round(index.values[0], 2), comfort_scale(index.values[0])
+    ('N_MV (Wb iso8041)', 2.25, 'medium')
     """
     result = floor_comfort(ax, ay, az, fs, variant, method, zone_blocks).n_mv
     result.name = f"N_MV (Wb {variant})"
@@ -306,10 +360,57 @@ def floor_comfort(
 ) -> FloorComfort:
     """a_w, Cc and N_MV of unweighted floor accelerations, each record weighted once.
 
-    The same numbers as `apply_weighting`, then `continuous_comfort`, `block_rms` and
-    `n_mv`, to rounding; when the 5 s window is whole 1 s steps (an integer rate) the
-    squares are summed once per step, and a_w, Cc and the 5 s rms are all made from
-    those sums.
+    The numbers of `railride.comfort.weighting.apply_weighting`, then the rms,
+    `continuous_comfort`, `block_rms` and `n_mv`, to rounding (tested to 1e-12). When the
+    5 s window is whole 1 s steps (an integer rate) the squares are summed once per step,
+    and a_w, Cc and the 5 s rms are all made from those sums.
+
+    Parameters
+    ----------
+    ax, ay, az : array_like, shape (n,)
+        Unweighted floor accelerations x, y, z (m/s²), one length, at least 5 s.
+    fs : float
+        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
+    variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        The Wb parameter set of z (x and y are Wd in both).
+    method : {"iir", "fft"}, default "iir"
+        As in `railride.comfort.weighting.apply_weighting`.
+    zone_blocks : int or None, default 60
+        5 s blocks per evaluation zone of N_MV; None: the whole record as one zone.
+
+    Returns
+    -------
+    FloorComfort
+        a_w per axis, Cc (times and values) per axis, the 5 s rms sequences and N_MV.
+
+    Raises
+    ------
+    InputError
+        Records of other lengths, not 1-D, empty, shorter than 5 s or holding NaN or
+        infinite values (named by ``ax``, ``ay``, ``az``); a rate below the weightings'
+        minimum; fewer blocks than one zone.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (continuous comfort, mean comfort standard method). ISO 8041-1:2017, Human
+    response to vibration — Measuring instrumentation — Part 1: General purpose vibration
+    meters (Wb, Wd).
+
+    Examples
+    --------
+    Whole-period sines through the exact (FFT) weighting: a_w = |W(f)|·A/√2.
+
+    >>> import numpy as np
+    >>> from railride.comfort.weighting import weighting_factor
+    >>> fs = 200.0
+    >>> t = np.arange(int(300 * fs)) / fs  # 5 min
+    >>> ax, ay, az = (a * np.sin(2 * np.pi * f * t) for a, f in ((0.2, 1.0), (0.3, 2.0), (0.4, 5.0)))
+    >>> result = floor_comfort(ax, ay, az, fs, method="fft")
+    >>> bool(np.isclose(result.a_w["z"], 0.4 * weighting_factor("Wb", 5.0) / np.sqrt(2)))
+    True
+    >>> result.cc_t.size, result.blocks["x"].size, round(result.n_mv.values[0], 4)
+    (296, 60, 2.2467)
     """
     m = duration_samples(BLOCK_S, fs, "block")
     k = duration_samples(CC_STEP_S, fs, "step")

@@ -40,6 +40,11 @@ def n_va(
     InputError
         Sequences of different lengths, or fewer blocks than one zone.
 
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (mean comfort, complete method, seated N_VA; coefficients recalled [R]).
+
     Examples
     --------
     >>> import numpy as np
@@ -84,6 +89,11 @@ def n_vd(
     ------
     InputError
         Sequences of different lengths, or fewer blocks than one zone.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (mean comfort, complete method, standing N_VD; coefficients recalled [R]).
 
     Examples
     --------

@@ -109,6 +109,11 @@ def record_array(a_w: npt.ArrayLike, name: str) -> np.ndarray:
     InputError
         A record that is not 1-D or is empty.
 
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the records, 5 s values and evaluation zones its methods take).
+
     Examples
     --------
     >>> record_array([1, 2], "a_w").dtype
@@ -139,6 +144,11 @@ def finite_record(a_w: npt.ArrayLike, name: str) -> np.ndarray:
     ------
     InputError
         A record that is not 1-D, is empty or holds NaN or infinite values.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the records, 5 s values and evaluation zones its methods take).
 
     Examples
     --------
@@ -174,6 +184,11 @@ def duration_samples(duration: float, fs: float, what: str) -> int:
     ------
     InputError
         A rate that is not a positive number, or a duration shorter than one sample.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the records, 5 s values and evaluation zones its methods take).
 
     Examples
     --------
@@ -213,6 +228,11 @@ def zones(
     InputError
         Sequences of different lengths, or fewer blocks than one zone.
 
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the records, 5 s values and evaluation zones its methods take).
+
     Examples
     --------
     >>> shaped, unused = zones({"x": [0.1] * 7}, 3)
@@ -240,12 +260,57 @@ def zones(
 
 
 def percentile(values: np.ndarray, q: float) -> np.ndarray:
-    """The ``q``-th percentile of each zone (row), by linear interpolation [R]."""
+    """The ``q``-th percentile of each zone, by linear interpolation [R].
+
+    Parameters
+    ----------
+    values : ndarray, shape (n_zones, zone_blocks)
+        5 s rms values (m/s²), one zone a row (`zones`).
+    q : float
+        Percentile, 0–100.
+
+    Returns
+    -------
+    ndarray, shape (n_zones,)
+        The percentile of each zone (m/s²).
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the 95th and 50th percentiles; the interpolation recalled [R]).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> percentile(np.arange(1.0, 61.0)[None, :], 95.0).round(2).tolist()  # 1 + 0.95·59
+    [57.05]
+    """
     return np.percentile(values, q, axis=1, method="linear")
 
 
 def flags(*keys: str) -> list[str]:
-    """The `UNVERIFIED` texts of ``keys``, in their order, for a result's ``unverified``."""
+    """The `UNVERIFIED` texts of ``keys``, for a result's ``unverified`` field.
+
+    Parameters
+    ----------
+    *keys : str
+        Keys of `UNVERIFIED`.
+
+    Returns
+    -------
+    list of str
+        The texts, in the order of ``keys``.
+
+    Raises
+    ------
+    KeyError
+        A key not in `UNVERIFIED` (a fault in the calling code, not in the input).
+
+    Examples
+    --------
+    >>> flags("zone")
+    ['N zone of 5 min = 60 consecutive 5 s rms values']
+    """
     return [UNVERIFIED[k] for k in keys]
 
 

@@ -89,6 +89,12 @@ def rms(a_w: npt.ArrayLike) -> float:
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
 
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.1 (the basic evaluation method, the
+    rms).
+
     Examples
     --------
     A sine of amplitude A over whole periods: rms = A/√2.
@@ -123,6 +129,11 @@ def window_samples(duration: float, fs: float) -> int:
     ------
     InputError
         A sampling rate that is not a positive number.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.3 (the windows of the running rms).
 
     Examples
     --------
@@ -162,6 +173,11 @@ def running_rms(
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
         A record shorter than the linear window, or an unknown ``kind``.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.3.1 (the running rms method).
 
     Examples
     --------
@@ -220,6 +236,11 @@ def mtvv(
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
 
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.3.1 (MTVV).
+
     Examples
     --------
     One 0.5 m/s² sample in a quiet 10 s record, 1 s linear window: √(0.5²/200).
@@ -253,6 +274,12 @@ def vdv(a_w: npt.ArrayLike, fs: float) -> float:
     InputError
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.3.2 (the fourth power vibration
+    dose method).
 
     Examples
     --------
@@ -288,6 +315,11 @@ def crest_factor(a_w: npt.ArrayLike) -> float:
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
         A record of zeros.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.2.1 (the crest factor).
 
     Examples
     --------
@@ -326,6 +358,11 @@ def msdv(a_wf: npt.ArrayLike, fs: float) -> float:
         A record that is not 1-D and non-empty, or holds NaN or infinite values; a
         sampling rate that is not a positive number.
 
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (motion sickness dose value).
+
     Examples
     --------
     0.1 m/s² held for 100 s: 0.1·√100 = 1 m/s^1.5.
@@ -360,6 +397,19 @@ def weighted_rms(
     -------
     float
         a_w (m/s²).
+
+    Raises
+    ------
+    InputError
+        A record that is not 1-D and non-empty or holds NaN or infinite values, an unknown
+        weighting, variant or method, or a rate below the weighting's minimum.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6 (the evaluation methods); ISO
+    8041-1:2017, Human response to vibration — Measuring instrumentation — Part 1: General
+    purpose vibration meters (the weightings).
 
     Examples
     --------
@@ -410,6 +460,13 @@ def evaluate(
     ------
     InputError
         A bad record or rate, an unknown weighting or method.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6 (the evaluation methods); ISO
+    8041-1:2017, Human response to vibration — Measuring instrumentation — Part 1: General
+    purpose vibration meters (the weightings).
 
     Examples
     --------

@@ -50,6 +50,11 @@ def vomiting_incidence(msdv_z: float) -> float:
     float
         Percentage of a mixed population of unadapted adults.
 
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (motion sickness).
+
     Examples
     --------
     >>> round(vomiting_incidence(30.0), 12)
@@ -79,6 +84,11 @@ def vibration_total_value(
     ------
     InputError
         An unknown factor set, or an axis without a factor.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, §6.5 (the vibration total value).
 
     Examples
     --------
@@ -116,6 +126,11 @@ def unverified_factors(factors: str) -> list[str]:
     list of str
         One entry per recalled, unverified factor, to report beside the result.
 
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (the multiplying factors k).
+
     Examples
     --------
     >>> unverified_factors("comfort-seat")[0]
@@ -147,6 +162,12 @@ def comfort_reaction(a_v: float) -> list[str]:
     ------
     InputError
         A negative or non-finite ``a_v``.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements, Annex C (comfort reactions in public
+    transport).
 
     Examples
     --------

@@ -62,10 +62,42 @@ class RecordingResult:
 
 
 class WzRecords:
-    """Wz of one channel over consecutive records of ``record_s`` s, chunk by chunk (memory:
-    one record). Each record's mean (gravity, sensor offset) is removed first; a recording
-    shorter than one record is evaluated whole; the samples after the last whole record are
-    counted, not evaluated."""
+    """Wz of one channel over consecutive records of ``record_s`` s, chunk by chunk.
+
+    Memory: one record. Each record's mean (gravity, sensor offset) is removed first; a
+    recording shorter than one record is evaluated whole; the samples after the last whole
+    record are counted, not evaluated.
+
+    Parameters
+    ----------
+    direction : {"vertical", "lateral"}
+        Sperling's direction of the channel.
+    fs : float
+        Sampling rate (Hz).
+    record_s : float
+        Record length (s): it sets the line spacing of the per-line forms.
+
+    Raises
+    ------
+    InputError
+        A record shorter than one sample, or a rate that is not a positive number.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18);
+    E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314–320, as cited (the original
+    per-line form).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(2500) / 200.0  # 12.5 s: one 10 s record and 2.5 s left over
+    >>> records = WzRecords("vertical", 200.0, 10.0)
+    >>> records.process(9.81 + 0.1 * np.sin(2 * np.pi * 2.0 * t))
+    >>> summary = records.summary()
+    >>> summary["records"], summary["unused_s"], summary["line_spacing_hz"]
+    (1, 2.5, 0.1)
+    """
 
     def __init__(self, direction: str, fs: float, record_s: float):
         self.direction, self.fs = direction, fs
@@ -74,6 +106,7 @@ class WzRecords:
         self.records: list[dict[str, Any]] = []
 
     def process(self, x: np.ndarray) -> None:
+        """Evaluate every record that the next chunk ``x`` (m/s², 1-D) completes."""
         buf = np.concatenate((self.held, x))
         whole = buf.size // self.n
         for k in range(whole):
@@ -126,11 +159,73 @@ def evaluate_recording(
     progress: Callable[[int], object] | None = None,
     wz_record_s: float = WZ_RECORD_S,
 ) -> RecordingResult:
-    """Stream a CSV recording (m/s², optional time column in s) through the comfort report.
+    """Stream a CSV recording through the comfort report.
 
-    Same report as `comfort_report` on the whole record, plus `report["source"]`,
-    `report["gaps_filled"]` and, for y and z channels, Sperling's Wz in its three families
-    over records of ``wz_record_s`` s (`WzRecords`); memory is bounded by `chunk_rows`.
+    The same report as `railride.comfort.report.comfort_report` on the whole record, plus
+    ``report["source"]``, ``report["gaps_filled"]`` and, for y and z channels, Sperling's
+    Wz in its three families over records of ``wz_record_s`` s (`WzRecords`); memory is
+    bounded by ``chunk_rows``.
+
+    Parameters
+    ----------
+    path : str
+        The CSV file: accelerations in m/s², an optional time column in s.
+    rate : float, optional
+        Sampling rate (Hz); optional with a time column.
+    columns : str, optional
+        The channels as "name=axis,…" or "name,…" (axes x, y, z in order); by default
+        the columns named like axes, or up to three data columns.
+    time_column : str, optional
+        The time column's name, when it is not one of `recording_csv.TIME_NAMES`.
+    gaps : {"error", "interpolate"}, default "error"
+        Empty or NaN cells: an error, or filled linearly.
+    max_gap : float, default 1.0
+        Longest gap filled (s).
+    wb_variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        The Wb parameter set.
+    zone_blocks : int or None, default 60
+        5 s blocks per N_MV zone.
+    chunk_rows : int, default 100000
+        Lines read at a time.
+    progress : callable, optional
+        Called with the bytes read after each chunk.
+    wz_record_s : float, default 10.0
+        Record length of Wz (s).
+
+    Returns
+    -------
+    RecordingResult
+        The report, and each channel's Cc and PSD for plots.
+
+    Raises
+    ------
+    InputError
+        Naming the file, line and column: a missing or unreadable file, bad cells, a time
+        column that does not increase or disagrees with the rate, gaps under "error", a rate
+        below the weightings' minimum, a recording shorter than 5 s, a bad Wz record length.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements. EN 12299:2009, Railway applications
+    — Ride comfort for passengers — Measurement and evaluation. ISO 8041-1:2017, Human
+    response to vibration — Measuring instrumentation — Part 1: General purpose vibration
+    meters. E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314–320, as cited.
+
+    Examples
+    --------
+    A minute of a 5 Hz vertical sine, written with its time column:
+
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> t = np.arange(12000) / 200.0  # 60 s at 200 Hz
+    >>> path = os.path.join(tempfile.mkdtemp(), "ride.csv")
+    >>> with open(path, "w") as fh:
+    ...     _ = fh.write("t,az\\n" + "".join(f"{ti:.3f},{0.3 * np.sin(10 * np.pi * ti):.6f}\\n" for ti in t))
+    >>> result = evaluate_recording(path)
+    >>> channel = result.report["channels"]["az"]
+    >>> round(channel["a_w"], 3), channel["sperling"]["records"], sorted(result.psd)
+    (0.218, 6, ['az'])
     """
     if not (math.isfinite(wz_record_s) and wz_record_s > 0):
         raise InputError(

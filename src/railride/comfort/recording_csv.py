@@ -28,7 +28,21 @@ STEP_TOLERANCE = 0.5  # one time step may differ from 1/rate by this fraction (j
 
 @dataclass
 class CsvLayout:
-    """Columns of a CSV recording: names, which is time, which are evaluated and on which axis."""
+    """Columns of a CSV recording: names, which is time, which are evaluated and on which axis.
+
+    Attributes
+    ----------
+    names : list of str
+        Column names (the header's, or "1", "2", … without one).
+    has_header : bool
+        Whether the first line is a header.
+    time_index : int or None
+        The time column (s), if any.
+    channels : dict of str to int
+        Evaluated column name → its index.
+    axes : dict of str to str
+        Evaluated column name → its floor axis ("x", "y", "z").
+    """
 
     names: list[str]
     has_header: bool
@@ -167,13 +181,63 @@ def read_csv_chunks(
     chunk_rows: int = 100_000,
     progress: Callable[[int], object] | None = None,
 ) -> Iterator[Chunk]:
-    """Validated chunks of a CSV recording: yields (layout, fs, {channel: values}, filled).
+    """Validated chunks of a CSV recording.
 
-    rate: sampling rate in Hz; optional when a time column exists (then its first steps
-    give it). The time column must increase, agree with `rate` within 1 % overall and each
-    step within 50 %. gaps: "error" (any empty/NaN cell is an error) or "interpolate"
-    (linear across gaps of at most `max_gap` s; `filled` counts the filled cells per channel).
-    `progress(bytes_read)` is called after each chunk.
+    The time column must increase, agree with ``rate`` within 1 % overall and each step
+    within 50 %.
+
+    Parameters
+    ----------
+    path : str
+        The CSV file: accelerations in m/s², an optional time column in s.
+    rate : float, optional
+        Sampling rate (Hz); optional with a time column (then its first steps give it).
+    columns : str, optional
+        The channels, as in `railride.comfort.recording.evaluate_recording`.
+    time_column : str, optional
+        The time column's name, when it is not one of `TIME_NAMES`.
+    gaps : {"error", "interpolate"}, default "error"
+        Empty or NaN cells: an error, or filled linearly across gaps of at most ``max_gap``.
+    max_gap : float, default 1.0
+        Longest gap filled (s).
+    chunk_rows : int, default 100000
+        Lines read at a time.
+    progress : callable, optional
+        Called with the bytes read after each chunk.
+
+    Yields
+    ------
+    layout : CsvLayout
+        The columns.
+    fs : float
+        Sampling rate (Hz).
+    chunk : dict of str to ndarray, shape (n_rows,)
+        Channel → its values in the chunk (m/s²).
+    filled : dict of str to int
+        Channel → cells filled so far.
+
+    Raises
+    ------
+    InputError
+        Naming the file, line and column: a missing file or folder, not UTF-8 text, bad
+        or missing cells, a time column that does not increase or disagrees with the rate,
+        an unknown gap policy, a bad rate or gap length.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (the floor axes x, y, z the channels map to).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> t = np.arange(1000) / 200.0  # 5 s at 200 Hz
+    >>> path = os.path.join(tempfile.mkdtemp(), "ride.csv")
+    >>> with open(path, "w") as fh:
+    ...     _ = fh.write("t,az\\n" + "".join(f"{ti:.3f},{0.3 * np.sin(10 * np.pi * ti):.6f}\\n" for ti in t))
+    >>> [(round(fs, 6), chunk["az"].size) for _, fs, chunk, _ in read_csv_chunks(path, chunk_rows=400)]
+    [(200.0, 400), (200.0, 400), (200.0, 200)]
     """
     if gaps not in GAP_POLICIES:
         raise InputError(

@@ -33,7 +33,29 @@ def _axis_weighting(axis: str, weightings: dict[str, str] | None, name: str) -> 
 
 @dataclass
 class ChannelStats:
-    """Sums and maxima of one weighted channel, filled in one go or chunk by chunk."""
+    """Sums and maxima of one weighted channel, filled in one go or chunk by chunk.
+
+    Attributes
+    ----------
+    axis : {"x", "y", "z"}
+        Floor axis.
+    weighting : str
+        ISO 8041-1 weighting of the channel ("Wd", "Wb", …).
+    n : int
+        Samples so far.
+    sum2, sum4 : float
+        Σ a_w² ((m/s²)²) and Σ a_w⁴ ((m/s²)⁴).
+    peak : float
+        max |a_w| (m/s²).
+    mtvv_lin, mtvv_exp : float
+        Maximum of the linear and the exponential 1 s running rms (m/s²).
+    msdv_sum2 : float
+        Σ a_wf² of the Wf-weighted channel ((m/s²)², z only).
+    cc_t, cc : list of float
+        Cc window end times (s) and values (m/s²).
+    blocks : list of float
+        5 s rms values (m/s²).
+    """
 
     axis: str
     weighting: str
@@ -78,6 +100,42 @@ def _summary(st: ChannelStats, fs: float, variant: str) -> dict[str, Any]:
 def assemble(
     stats: dict[str, ChannelStats], fs: float, variant: str, zone_blocks: int | None
 ) -> dict[str, Any]:
+    """The report of filled channel statistics: per channel, and across the axes.
+
+    Parameters
+    ----------
+    stats : dict of str to ChannelStats
+        Channel name → its sums and maxima (`comfort_report`, `StreamingChannel`).
+    fs : float
+        Sampling rate (Hz).
+    variant : str
+        Wb parameter set used ("iso8041" or "en12299-coded").
+    zone_blocks : int or None
+        5 s blocks per N_MV zone; a record shorter than one zone is one zone.
+
+    Returns
+    -------
+    dict
+        "fs", "channels" (per channel: a_w, MTVV, VDV, peak, crest factor, Cc max and
+        95th percentile, blocks; for z MSDV and vomiting incidence), "conventions",
+        "vibration_total_value" (one channel per axis at most), "n_mv" (or the reason it
+        is absent) and "unverified".
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (a_w, MTVV, VDV, crest factor, MSDV,
+    vibration total value). EN 12299:2009, Railway applications — Ride comfort for passengers
+    — Measurement and evaluation (Cc, N_MV). ISO 8041-1:2017, Human response to vibration —
+    Measuring instrumentation — Part 1: General purpose vibration meters (the weightings).
+
+    Examples
+    --------
+    >>> st = ChannelStats("z", "Wb", n=200, sum2=200 * 0.01, sum4=200 * 1e-4, peak=0.15)
+    >>> report = assemble({"floor_z": st}, 200.0, "iso8041", 60)
+    >>> report["channels"]["floor_z"]["a_w"], report["n_mv"]["reason"]
+    (0.1, 'needs exactly one channel on each of x, y, z')
+    """
     channels = {name: _summary(st, fs, variant) for name, st in stats.items()}
     unverified = [en12299.UNVERIFIED["cc_step"]]
     report: dict[str, Any] = {
@@ -151,15 +209,59 @@ def comfort_report(
 ) -> dict[str, Any]:
     """Ride-comfort report of accelerations held in memory; JSON-serialisable dict.
 
-    channels: name -> 1-D acceleration in m/s² (unweighted), all sampled at `fs` Hz.
-    axes: name -> "x" (longitudinal), "y" (lateral) or "z" (vertical), floor axes.
-    Weighting per axis: x, y Wd; z Wb (`wb_variant` "iso8041" or "en12299-coded");
-    `weightings` (name -> "Wk", …) overrides it per channel.
     Per channel: a_w, MTVV (linear and exponential, τ = 1 s), VDV, peak, crest factor,
     Cc max and 95th percentile (5 s window every 1 s), and for z MSDV (Wf). With one channel
     on each of x, y, z: the vibration total value and comfort reaction (ISO 2631-1) and N_MV
-    per 5 min zone (the whole record as one zone if shorter). `report["unverified"]` lists
-    the unverified constants used.
+    per 5 min zone (the whole record as one zone if shorter).
+
+    Parameters
+    ----------
+    channels : mapping of str to array_like, shape (n,)
+        Channel name → unweighted acceleration (m/s²), all sampled at ``fs``.
+    fs : float
+        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
+    axes : mapping of str to {"x", "y", "z"}
+        Channel name → floor axis: longitudinal, lateral, vertical.
+    wb_variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        The Wb parameter set.
+    weightings : dict of str to str, optional
+        Channel name → weighting ("Wk", …) instead of the axis's (x, y Wd; z Wb).
+    method : {"iir", "fft"}, default "iir"
+        As in `railride.comfort.weighting.apply_weighting`.
+    zone_blocks : int or None, default 60
+        5 s blocks per N_MV zone.
+
+    Returns
+    -------
+    dict
+        As `assemble`; ``report["unverified"]`` lists the unverified constants used.
+
+    Raises
+    ------
+    InputError
+        A channel without an axis or with another axis, a record that is not finite, 1-D
+        and non-empty, an unknown weighting, or a rate below the weightings' minimum.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (a_w, MTVV, VDV, crest factor, MSDV,
+    vibration total value). EN 12299:2009, Railway applications — Ride comfort for passengers
+    — Measurement and evaluation (Cc, N_MV). ISO 8041-1:2017, Human response to vibration —
+    Measuring instrumentation — Part 1: General purpose vibration meters (the weightings).
+
+    Examples
+    --------
+    A 5 Hz vertical sine for a minute: a_w = |Wb(5 Hz)|·A/√2, to the filter's accuracy.
+
+    >>> import numpy as np
+    >>> from railride.comfort.weighting import weighting_factor
+    >>> fs = 200.0
+    >>> t = np.arange(int(60 * fs)) / fs
+    >>> report = comfort_report({"floor_z": 0.3 * np.sin(2 * np.pi * 5.0 * t)}, fs, {"floor_z": "z"})
+    >>> a_w = report["channels"]["floor_z"]["a_w"]
+    >>> bool(np.isclose(a_w, 0.3 * weighting_factor("Wb", 5.0) / np.sqrt(2), rtol=1e-3))
+    True
     """
     _check_axes(channels, axes)
     stats: dict[str, ChannelStats] = {}
@@ -188,7 +290,43 @@ def comfort_report(
 
 
 class StreamingChannel:
-    """One channel's weighting filters and running windows, carrying state across chunks."""
+    """One channel's weighting filters and running windows, carrying state across chunks.
+
+    Fed chunk by chunk (`process`), it fills its `ChannelStats` with the numbers
+    `comfort_report` gives on the whole record, to rounding.
+
+    Parameters
+    ----------
+    st : ChannelStats
+        The statistics to fill (its axis and weighting choose the filters).
+    fs : float
+        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
+    variant : str
+        Wb parameter set ("iso8041" or "en12299-coded").
+
+    Raises
+    ------
+    InputError
+        A rate below the weightings' minimum.
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements (a_w, MTVV, VDV, crest factor, MSDV,
+    vibration total value). EN 12299:2009, Railway applications — Ride comfort for passengers
+    — Measurement and evaluation (Cc, N_MV). ISO 8041-1:2017, Human response to vibration —
+    Measuring instrumentation — Part 1: General purpose vibration meters (the weightings).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.random.default_rng(0).standard_normal(4000)
+    >>> channel = StreamingChannel(ChannelStats("z", "Wb"), 200.0, "iso8041")
+    >>> channel.process(x[:1500]); channel.process(x[1500:])
+    >>> whole = comfort_report({"z": x}, 200.0, {"z": "z"})["channels"]["z"]
+    >>> bool(np.isclose(channel.st.sum2, whole["a_w"] ** 2 * 4000)), len(channel.st.blocks)
+    (True, 4)
+    """
 
     def __init__(self, st: ChannelStats, fs: float, variant: str):
         self.st = st
@@ -208,6 +346,7 @@ class StreamingChannel:
         return np.maximum(c[ends - g0] - c[ends - g0 - m], 0.0) / m
 
     def process(self, x: np.ndarray) -> None:
+        """Add the next chunk ``x`` (unweighted, m/s², 1-D) to the statistics."""
         st = self.st
         a_w = self.filter.process(x)
         sq = a_w * a_w

@@ -12,6 +12,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy import signal
 
+from railride.errors import InputError
+
 
 def amplitude_spectrum(
     a: npt.ArrayLike, fs: float, window: str = "boxcar"
@@ -37,6 +39,16 @@ def amplitude_spectrum(
         Line frequencies (Hz), spacing fs/n.
     A : ndarray, shape (n // 2 + 1,)
         Peak amplitude of each line (m/s²).
+
+    Raises
+    ------
+    ValueError
+        A window that `scipy.signal.get_window` does not know.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001): Wz on the lines
+    of the FFT of the record.
 
     Examples
     --------
@@ -93,8 +105,14 @@ def band_lines(
 
     Raises
     ------
-    ValueError
+    InputError
         A band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here): the per-line forms combine these lines.
 
     Examples
     --------
@@ -131,14 +149,59 @@ def _line_range(step: float, count: int, band: tuple[float, float]) -> tuple[int
 
 
 def checked_band(band: tuple[float, float]) -> tuple[float, float]:
-    """``band`` as (low, high) Hz, refused unless 0 ≤ low < high (ValueError)."""
+    """A frequency band, checked.
+
+    Parameters
+    ----------
+    band : tuple of 2 floats
+        (low, high) in Hz.
+
+    Returns
+    -------
+    tuple of 2 floats
+        (low, high) in Hz.
+
+    Raises
+    ------
+    InputError
+        Unless 0 ≤ low < high.
+
+    Examples
+    --------
+    >>> checked_band((0.5, 30.0))
+    (0.5, 30.0)
+    """
     low, high = band
     if not 0.0 <= low < high:
-        raise ValueError(f"band must be 0 ≤ low < high Hz, got {band}")
+        raise InputError(f"band must be 0 ≤ low < high Hz, got {band}", key="band")
     return low, high
 
 
 def band_mask(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
-    """Which of the frequencies ``f`` (Hz) lie in the closed ``band``."""
+    """Which frequencies lie in a closed band.
+
+    Parameters
+    ----------
+    f : ndarray, shape (n,)
+        Frequencies (Hz).
+    band : tuple of 2 floats
+        (low, high) in Hz, both included.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        True where low ≤ f ≤ high.
+
+    Raises
+    ------
+    InputError
+        A band that is not 0 ≤ low < high.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> band_mask(np.array([0.4, 0.5, 30.0, 30.1]), (0.5, 30.0)).tolist()
+    [False, True, True, False]
+    """
     low, high = checked_band(band)
     return (f >= low) & (f <= high)

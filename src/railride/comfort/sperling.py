@@ -25,6 +25,7 @@ import numpy.typing as npt
 from scipy import signal
 
 from railride.comfort.spectrum import amplitude_spectrum, band_lines, band_mask
+from railride.errors import InputError
 
 __all__ = [
     "EXPONENT",
@@ -115,6 +116,10 @@ def weighting_b(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     InputError
         An unknown ``direction``.
 
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+
     Examples
     --------
     Eq. (18) written out at 1 Hz:
@@ -163,6 +168,17 @@ def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     ndarray
         F(f), the shape of ``f``.
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``.
+
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> correction_f([2.0, 10.0, 30.0]).tolist()
@@ -203,6 +219,15 @@ def wz_lines_weighted(
     -------
     SperlingResult
         Wz and the settings (record length and line spacing included).
+
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
 
     Examples
     --------
@@ -261,6 +286,17 @@ def wz_lines_original(
     SperlingResult
         Wz and the settings.
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> import numpy as np
@@ -312,6 +348,17 @@ def wz_integral(
     -------
     SperlingResult
         Wz and the settings.
+
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+    J. Förstberg, Ride comfort and motion sickness in tilting trains, VTI rapport 449A (2000):
+    the integral form on a PSD (as comfort.md §1 cites it).
 
     Examples
     --------
@@ -374,6 +421,18 @@ def wz_families(
         "direction", "per_line_seed001", "per_line_original", "integral" (Wz values)
         and "rating" (`rating` of the seed-001 value).
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> import numpy as np
@@ -406,6 +465,12 @@ def rating(wz: float) -> str:
     str
         The band's wording.
 
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here) (the scale's wording, recalled [R]).
+
     Examples
     --------
     >>> rating(2.0)
@@ -423,4 +488,6 @@ def _gain(direction: str) -> float:
             direction
         ]
     except KeyError:
-        raise ValueError(f"direction must be vertical or lateral, got {direction!r}") from None
+        raise InputError(
+            f"direction must be vertical or lateral (or z, y), got {direction!r}", key="direction"
+        ) from None
