@@ -33,7 +33,8 @@ def public_items():
 
 def sections(item) -> set[str]:
     lines = (inspect.getdoc(item) or "").splitlines()
-    return {a for a, b in zip(lines, lines[1:]) if b and set(b) == {"-"} and len(b) == len(a)}
+    pairs = zip(lines, lines[1:], strict=False)  # each line with the one below it
+    return {a for a, b in pairs if b and set(b) == {"-"} and len(b) == len(a)}
 
 
 ITEMS = dict(public_items())

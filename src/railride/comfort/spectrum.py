@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 import numpy.typing as npt
+from scipy import fft as scipy_fft
 from scipy import signal
 
 from railride.errors import InputError
@@ -70,12 +71,16 @@ def amplitude_spectrum(
 
 
 def _spectrum(a: npt.ArrayLike, window: str) -> tuple[np.ndarray, float]:
-    """rfft of the windowed record and the window's sum (its coherent gain times n)."""
+    """rfft of the windowed record and the window's sum (its coherent gain times n).
+
+    scipy.fft's rfft: the pocketfft of numpy.fft (the same lines to the bit) with less
+    wrapping per call.
+    """
     a = np.asarray(a, dtype=float)
     if window == "boxcar":  # the rectangular window: no product, its sum is n
-        return np.fft.rfft(a), float(a.size)
+        return scipy_fft.rfft(a), float(a.size)
     w = signal.get_window(window, a.size, fftbins=True)
-    return np.fft.rfft(a * w), float(w.sum())
+    return scipy_fft.rfft(a * w), float(w.sum())
 
 
 def band_lines(
