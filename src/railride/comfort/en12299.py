@@ -267,63 +267,6 @@ def n_mv(
     )
 
 
-def mean_comfort(
-    ax: npt.ArrayLike,
-    ay: npt.ArrayLike,
-    az: npt.ArrayLike,
-    fs: float,
-    variant: str = "iso8041",
-    method: str = "iir",
-    zone_blocks: int | None = ZONE_BLOCKS,
-) -> ComfortIndex:
-    """N_MV from unweighted floor accelerations: `floor_comfort`'s index, named by its Wb.
-
-    Parameters
-    ----------
-    ax, ay, az : array_like, shape (n,)
-        Unweighted floor accelerations x, y, z (m/s²), one length.
-    fs : float
-        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
-    variant : {"iso8041", "en12299-coded"}, default "iso8041"
-        The Wb parameter set of z (x and y are Wd in both).
-    method : {"iir", "fft"}, default "iir"
-        As in `railride.comfort.weighting.apply_weighting`.
-    zone_blocks : int or None, default 60
-        5 s blocks per evaluation zone; None: the whole record as one zone.
-
-    Returns
-    -------
-    ComfortIndex
-        N_MV per zone, named "N_MV (Wb <variant>)".
-
-    Raises
-    ------
-    InputError
-        As `floor_comfort`.
-
-    References
-    ----------
-    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
-    evaluation (mean comfort, standard method). ISO 8041-1:2017, Human response to vibration —
-    Measuring instrumentation — Part 1: General purpose vibration meters (Wb, Wd).
-
-    Examples
-    --------
-    Three floor sines for 5 min, one zone:
-
-    >>> import numpy as np
-    >>> fs = 200.0
-    >>> t = np.arange(int(300 * fs)) / fs
-    >>> ax, ay, az = (a * np.sin(2 * np.pi * f * t) for a, f in ((0.2, 1.0), (0.3, 2.0), (0.4, 5.0)))
-    >>> index = mean_comfort(ax, ay, az, fs)
-    >>> index.name, round(index.values[0], 2), comfort_scale(index.values[0])
-    ('N_MV (Wb iso8041)', 2.25, 'medium')
-    """
-    result = floor_comfort(ax, ay, az, fs, variant, method, zone_blocks).n_mv
-    result.name = f"N_MV (Wb {variant})"
-    return result
-
-
 @dataclass
 class FloorComfort:
     """The EN 12299 standard-method quantities of one floor record, x, y and z.
@@ -457,3 +400,60 @@ def _standard_sums(
     r = m // k
     blocks = np.sqrt(per_step[: (weighted.size // m) * r].reshape(-1, r).sum(axis=1) / m)
     return total, ends / float(fs), _cc_of_steps(per_step, m, k, ends.size), blocks
+
+
+def mean_comfort(
+    ax: npt.ArrayLike,
+    ay: npt.ArrayLike,
+    az: npt.ArrayLike,
+    fs: float,
+    variant: str = "iso8041",
+    method: str = "iir",
+    zone_blocks: int | None = ZONE_BLOCKS,
+) -> ComfortIndex:
+    """N_MV from unweighted floor accelerations: `floor_comfort`'s index, named by its Wb.
+
+    Parameters
+    ----------
+    ax, ay, az : array_like, shape (n,)
+        Unweighted floor accelerations x, y, z (m/s²), one length.
+    fs : float
+        Sampling rate (Hz), at least the weightings' minimum (127 Hz).
+    variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        The Wb parameter set of z (x and y are Wd in both).
+    method : {"iir", "fft"}, default "iir"
+        As in `railride.comfort.weighting.apply_weighting`.
+    zone_blocks : int or None, default 60
+        5 s blocks per evaluation zone; None: the whole record as one zone.
+
+    Returns
+    -------
+    ComfortIndex
+        N_MV per zone, named "N_MV (Wb <variant>)".
+
+    Raises
+    ------
+    InputError
+        As `floor_comfort`.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (mean comfort, standard method). ISO 8041-1:2017, Human response to vibration —
+    Measuring instrumentation — Part 1: General purpose vibration meters (Wb, Wd).
+
+    Examples
+    --------
+    Three floor sines for 5 min, one zone:
+
+    >>> import numpy as np
+    >>> fs = 200.0
+    >>> t = np.arange(int(300 * fs)) / fs
+    >>> ax, ay, az = (a * np.sin(2 * np.pi * f * t) for a, f in ((0.2, 1.0), (0.3, 2.0), (0.4, 5.0)))
+    >>> index = mean_comfort(ax, ay, az, fs)
+    >>> index.name, round(index.values[0], 2), comfort_scale(index.values[0])
+    ('N_MV (Wb iso8041)', 2.25, 'medium')
+    """
+    result = floor_comfort(ax, ay, az, fs, variant, method, zone_blocks).n_mv
+    result.name = f"N_MV (Wb {variant})"
+    return result
