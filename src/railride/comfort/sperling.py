@@ -11,7 +11,8 @@ Integral family (integrates a weighted peak-amplitude density):
 
 Accelerations are in m/s², the sampling rate ``fs`` in Hz. The per-line results depend
 on the line spacing, i.e. on the record length: fix it and report it (every function
-returns the settings it used).
+returns the settings it used). The spectral lines are made in `railride.comfort.spectrum`
+(`amplitude_spectrum` is given here too).
 """
 
 from __future__ import annotations
@@ -22,6 +23,28 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from scipy import signal
+
+from railride.comfort.spectrum import amplitude_spectrum, band_lines, band_mask
+from railride.errors import InputError
+
+__all__ = [
+    "EXPONENT",
+    "INTEGRAL_BAND",
+    "K_LATERAL",
+    "K_VERTICAL",
+    "LINES_BAND",
+    "ORIGINAL_C_CM",
+    "RATINGS",
+    "SperlingResult",
+    "amplitude_spectrum",
+    "correction_f",
+    "rating",
+    "weighting_b",
+    "wz_families",
+    "wz_integral",
+    "wz_lines_original",
+    "wz_lines_weighted",
+]
 
 K_VERTICAL = 0.588  # Sperling B(f) gain, vertical (seed 001 eq. 18; comfort.md §1.2)
 K_LATERAL = 0.737  # lateral (seed 001 eq. 18; janiex; comfpy uses 1.25·0.588 = 0.735)
@@ -93,6 +116,10 @@ def weighting_b(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     InputError
         An unknown ``direction``.
 
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+
     Examples
     --------
     Eq. (18) written out at 1 Hz:
@@ -103,11 +130,26 @@ def weighting_b(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     >>> bool(abs(weighting_b(1.0) - by_hand) < 1e-15), float(weighting_b(0.0))
     (True, 0.0)
     """
-    f = np.asarray(f, dtype=float)
-    k = _gain(direction)
-    num = 1.911 * f**2 + (0.25 * f**2) ** 2
-    den = (1.0 - 0.277 * f**2) ** 2 + (1.563 * f - 0.0368 * f**3) ** 2
-    return k * np.sqrt(num / den)
+    return _gain(direction) * np.sqrt(_b_ratio(np.asarray(f, dtype=float)))
+
+
+def _b_ratio(f: np.ndarray) -> np.ndarray:
+    """(B(f)/k)² of eq. (18): (1.911 f² + (0.25 f²)²) / ((1 − 0.277 f²)² + (1.563 f − 0.0368 f³)²),
+    in Horner form with f² formed once."""
+    f2 = f * f
+    num = 0.0625 * f2
+    num += 1.911
+    num *= f2
+    low = -0.277 * f2
+    low += 1.0
+    low *= low
+    high = -0.0368 * f2
+    high += 1.563
+    high *= high
+    high *= f2
+    low += high
+    num /= low
+    return num
 
 
 def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
@@ -126,6 +168,17 @@ def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     ndarray
         F(f), the shape of ``f``.
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``.
+
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> correction_f([2.0, 10.0, 30.0]).tolist()
@@ -135,51 +188,6 @@ def correction_f(f: npt.ArrayLike, direction: str = "vertical") -> np.ndarray:
     if _gain(direction) == K_VERTICAL:
         return np.where(f < 5.9, 0.325 * f**2, np.where(f < 20.0, 400.0 / f**2, 1.0))
     return np.where(f < 5.4, 0.8 * f**2, np.where(f < 26.0, 650.0 / f**2, 1.0))
-
-
-def amplitude_spectrum(
-    a: npt.ArrayLike, fs: float, window: str = "boxcar"
-) -> tuple[np.ndarray, np.ndarray]:
-    """Single-sided peak-amplitude spectrum of the whole record.
-
-    The window's coherent gain is divided out, so a sine on a line shows its peak
-    amplitude. Use "boxcar" for transients that start and end inside the record (a
-    tapering window would suppress them), "hann" for stationary records.
-
-    Parameters
-    ----------
-    a : array_like, shape (n,)
-        Acceleration record (m/s²).
-    fs : float
-        Sampling rate (Hz).
-    window : str, default "boxcar"
-        A `scipy.signal.get_window` name.
-
-    Returns
-    -------
-    f : ndarray, shape (n // 2 + 1,)
-        Line frequencies (Hz), spacing fs/n.
-    A : ndarray, shape (n // 2 + 1,)
-        Peak amplitude of each line (m/s²).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> fs = 200.0
-    >>> t = np.arange(2000) / fs  # 10 s
-    >>> a = 0.1 * np.sin(2 * np.pi * 2.0 * t)  # 0.1 m/s² at 2 Hz, on a spectral line
-    >>> f, amplitude = amplitude_spectrum(a, fs)
-    >>> float(f[20]), round(float(amplitude[20]), 12)
-    (2.0, 0.1)
-    """
-    a = np.asarray(a, dtype=float)
-    n = a.size
-    w = signal.get_window(window, n, fftbins=True)
-    spectrum = np.abs(np.fft.rfft(a * w)) / w.sum()
-    spectrum[1:] *= 2.0
-    if n % 2 == 0:
-        spectrum[-1] /= 2.0
-    return np.fft.rfftfreq(n, 1.0 / fs), spectrum
 
 
 def wz_lines_weighted(
@@ -212,6 +220,15 @@ def wz_lines_weighted(
     SperlingResult
         Wz and the settings (record length and line spacing included).
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+
     Examples
     --------
     One sine on a line: Wz = (100·A·B(f))^(2/6.67).
@@ -226,11 +243,11 @@ def wz_lines_weighted(
     >>> result.record_s, result.line_spacing_hz
     (10.0, 0.1)
     """
-    f, amp = amplitude_spectrum(a, fs, window)
-    sel = _band(f, band)
-    wi = ((100.0 * amp[sel]) ** 2 * weighting_b(f[sel], direction) ** 2) ** EXPONENT
+    f, power = band_lines(a, fs, window, band)
+    power *= 1.0e4 * _gain(direction) ** 2  # (100·A_i)²·k²: cm/s², B's gain
+    wi10 = (power * _b_ratio(f)) ** (10.0 * EXPONENT)  # W_i¹⁰ = ((100·A_i)²·B(f_i)²)^(10/6.67)
     return SperlingResult(
-        float(np.sum(wi**10) ** 0.1),
+        float(np.sum(wi10) ** 0.1),
         "per-line (B-weighted, seed 001)",
         direction,
         (band[0], band[1]),
@@ -269,6 +286,17 @@ def wz_lines_original(
     SperlingResult
         Wz and the settings.
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> import numpy as np
@@ -279,11 +307,11 @@ def wz_lines_original(
     >>> bool(np.isclose(wz_lines_original(a, fs).wz, by_hand))
     True
     """
-    f, amp = amplitude_spectrum(a, fs, window)
-    sel = _band(f, band) & (f > 0.0)
-    wi = ORIGINAL_C_CM * ((100.0 * amp[sel]) ** 3 * correction_f(f[sel], direction) / f[sel]) ** 0.1
+    f, power = band_lines(a, fs, window, band)
+    f, power = (f[1:], power[1:]) if f.size and f[0] == 0.0 else (f, power)
+    wi10 = ORIGINAL_C_CM**10 * (1.0e4 * power) ** 1.5 * correction_f(f, direction) / f  # W_i¹⁰
     return SperlingResult(
-        float(np.sum(wi**10) ** 0.1),
+        float(np.sum(wi10) ** 0.1),
         "per-line (original)",
         direction,
         (band[0], band[1]),
@@ -321,6 +349,17 @@ def wz_integral(
     SperlingResult
         Wz and the settings.
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+    J. Förstberg, Ride comfort and motion sickness in tilting trains, VTI rapport 449A (2000):
+    the integral form on a PSD (as comfort.md §1 cites it).
+
     Examples
     --------
     For a sine on a line the integral form equals the B-weighted per-line form
@@ -341,7 +380,7 @@ def wz_integral(
         nper = min(a.size, int(round(segment * fs)))
         f, psd = signal.welch(a, fs, window="hann", nperseg=nper, detrend=False)
         window = f"hann, {nper / fs:g} s segments, 50 % overlap"
-    sel = _band(f, band)
+    sel = band_mask(f, band)
     df = fs / nper
     total = 2.0 * 1.0e4 * np.sum(psd[sel] * weighting_b(f[sel], direction) ** 2) * df
     return SperlingResult(
@@ -382,6 +421,18 @@ def wz_families(
         "direction", "per_line_seed001", "per_line_original", "integral" (Wz values)
         and "rating" (`rating` of the seed-001 value).
 
+    Raises
+    ------
+    InputError
+        An unknown ``direction``, or a band that is not 0 ≤ low < high.
+
+    References
+    ----------
+    "Modeling and control for Rail Vehicle with Comfort Evaluation" (seed 001), eqs. (16)–(18).
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here).
+
     Examples
     --------
     >>> import numpy as np
@@ -414,6 +465,12 @@ def rating(wz: float) -> str:
     str
         The band's wording.
 
+    References
+    ----------
+    E. Sperling and C. Betzhold, Beitrag zur Beurteilung des Fahrkomforts in
+    Schienenfahrzeugen, Glasers Annalen 80 (1956) 314–320 (Sperling's original, as the
+    secondary literature cites it; not read here) (the scale's wording, recalled [R]).
+
     Examples
     --------
     >>> rating(2.0)
@@ -431,11 +488,6 @@ def _gain(direction: str) -> float:
             direction
         ]
     except KeyError:
-        raise ValueError(f"direction must be vertical or lateral, got {direction!r}") from None
-
-
-def _band(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
-    low, high = band
-    if not 0.0 <= low < high:
-        raise ValueError(f"band must be 0 ≤ low < high Hz, got {band}")
-    return (f >= low) & (f <= high)
+        raise InputError(
+            f"direction must be vertical or lateral (or z, y), got {direction!r}", key="direction"
+        ) from None
