@@ -74,8 +74,32 @@ class Curving:
 
 
 def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float) -> Curving:
-    """Steady curving of ``dynamics`` in a left curve of ``radius`` (m) with ``cant`` (m of
-    rail height difference over RAIL_SPACING) at ``speed`` (m/s)."""
+    """Steady curving in a left curve, run until steady.
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The full vehicle (``railride.multibody.vehicle.full.load``).
+    radius : float
+        Curve radius (m).
+    cant : float
+        Rail height difference over RAIL_SPACING (m).
+    speed : float
+        Constant speed (m/s).
+
+    Returns
+    -------
+    Curving
+        Per wheel Y, Q (nw, 2) in N, per wheelset ΣY and the angle of attack; ``steady``,
+        ``settled_after`` (s) and the least-damped mode about the end state (``slowest``).
+
+    Examples
+    --------
+    >>> from railride.multibody.vehicle.full import load
+    >>> r = steady_curving(load("ttx"), 400.0, 0.090, 115 / 3.6)  # doctest: +SKIP
+    >>> r.steady, r.settled_after, round(r.slowest_mode()["damping_ratio"], 3)  # doctest: +SKIP
+    (True, 40.0, 0.047)
+    """
     kappa = 1.0 / radius
     theta = float(np.arcsin(cant / RAIL_SPACING))
     args = dynamics.args(speed, 0.0, kappa, theta)

@@ -55,7 +55,40 @@ class Ride:
 
 
 def run(spec: MultibodyScenario, source: str, progress=None) -> Ride:
-    """Run ``spec`` (from the scenario file ``source``); ``progress(text)`` hears each stage."""
+    """Run a full-vehicle scenario and evaluate it.
+
+    Parameters
+    ----------
+    spec : MultibodyScenario
+        The validated scenario (``kind = "multibody"``).
+    source : str
+        Its file: errors name it, and a vehicle file is looked for beside it.
+    progress : callable, optional
+        ``progress(text)`` is told each stage and each simulated second.
+
+    Returns
+    -------
+    Ride
+        Records of s = duration/time_step + 1 samples: coordinates (s, 17), floor lateral
+        accelerations (m/s²), per wheel Y, Q (s, 4, 2) in N, ΣY (s, 4) in N, and
+        ``summary`` (comfort and safety, JSON-ready).
+
+    Raises
+    ------
+    InputError
+        An unknown vehicle (key ``vehicle``), a step beyond half the RK4 stability limit or
+        too coarse for the comfort weightings (``time_step``), a run over the step limit
+        (``duration``), an irregularity the spectra do not have (``irregularity``).
+
+    Examples
+    --------
+    >>> from railride.scenario.schema import MultibodyScenario
+    >>> spec = MultibodyScenario(kind="multibody", name="quiet", vehicle="manchester-v1",
+    ...                          speed_kmh=100.0, duration=1.0, settle=0.5)
+    >>> ride = run(spec, "quiet.toml")  # doctest: +SKIP
+    >>> ride.summary["safety"]["wheelsets"][0]["sum_Y_max_kN"]  # doctest: +SKIP
+    0.0
+    """
     say = progress or (lambda text: None)
     say("loading the vehicle and its contact tables")
     path = _vehicle_path(spec.vehicle, source)

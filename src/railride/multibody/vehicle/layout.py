@@ -127,8 +127,28 @@ class AirSpring(Strict):
     orifice_damping: float = Positive
 
     def stiffness(self, load: float) -> tuple[float, float]:
-        """(K0, K2) (N/m) under the static ``load`` (N): the low-frequency stiffness (area
-        and both volumes) and the orifice branch's stiffness (bellows alone minus both)."""
+        """The three-element model's stiffnesses under a static load.
+
+        Parameters
+        ----------
+        load : float
+            Static load carried by this air spring (N); it sets the gauge pressure W/A.
+
+        Returns
+        -------
+        K0, K2 : float
+            Low-frequency stiffness (N/m): area stiffness plus the volume stiffness of bellows
+            and reservoir together; and the orifice branch's stiffness (N/m): the bellows
+            alone minus bellows and reservoir, in series with ``orifice_damping``.
+
+        Examples
+        --------
+        >>> a = AirSpring(effective_area=0.2, area_gradient=0.0, bellows_volume=0.06,
+        ...               reservoir_volume=0.06, polytropic_index=1.0, orifice_damping=2e4)
+        >>> k0, k2 = a.stiffness(0.2 * (500e3 - ATMOSPHERE))  # 5 bar absolute
+        >>> round(k0), round(k2)  # p A²/(V_b + V_r), then as much again for V_b alone
+        (166667, 166667)
+        """
         gauge = load / self.effective_area
         na2 = self.polytropic_index * (gauge + ATMOSPHERE) * self.effective_area**2
         both = na2 / (self.bellows_volume + self.reservoir_volume)
