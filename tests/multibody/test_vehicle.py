@@ -134,3 +134,39 @@ def test_ttx_full_vehicle_has_its_yaw_dampers():
     assert ttx.nstate == 36 and ttx.load[0] == pytest.approx(
         (46000 + 2 * 2068 + 4 * 1813) * 9.80665 / 4
     )
+
+
+@pytest.mark.slow
+def test_spin_creep_pushes_each_wheel_outwards_by_kalkers_f23(free_wheelset):
+    # with contact.spin: each wheel's contact normal tilted by δ spins the wheel about it by
+    # φ = ∓ sin δ / r (left/right) per metre rolled; Kalker's lateral force −f23 φ, f23 =
+    # G (a b)^(3/2) C23 at the Hertz ellipse under N = Q/cos δ (from railride.contact here),
+    # saturated by Johnson–Vermeulen: on the centred wheelset it pushes the left wheel to +y,
+    # the right to −y, and cancels on the axle
+    from railride.contact.creep import johnson_vermeulen, kalker_coefficients
+    from railride.contact.geometry import Track, contact_table
+    from railride.contact.hertz import combined_modulus, ellipse
+    from railride.contact.profiles import load as profile
+    from railride.multibody.guidance.tables import from_profiles
+
+    options = dict(
+        inclination=40, gauge=1.435, flange_back=1.360, r0=0.46, y_max=0.012,
+        wheel_load=54.5e3, shear_modulus=82e9, poisson=0.28, friction=0.3,
+    )  # fmt: skip
+    spinning = free_wheelset(from_profiles("s1002", "60e1", spin=True, **options))
+    plain = free_wheelset(from_profiles("s1002", "60e1", **options))
+    x = np.zeros(spinning.nstate)
+    on, off = spinning.wheel_forces(x, 20.0), plain.wheel_forces(x, 20.0)
+    track = Track(profile("s1002", "wheel"), profile("60e1", "rail").inclined(40))
+    table = contact_table(track, np.array([0.0]))
+    A, B, _, _ = table.curvature_sums()
+    delta, r = float(table.angle_left[0]), float(table.r_left[0])
+    normal = 54.5e3 / np.cos(delta)
+    patch = ellipse(A, B, normal, combined_modulus(2 * 82e9 * 1.28, 0.28))
+    c23 = kalker_coefficients(patch.a / patch.b, 0.28)[2][0]
+    f23 = 82e9 * (patch.a[0] * patch.b[0]) ** 1.5 * c23
+    force = f23 * np.sin(delta) / r
+    expected = force * johnson_vermeulen(force, 0.3 * normal) * np.cos(delta)
+    assert on[0, 0] - off[0, 0] == pytest.approx(expected, rel=1e-3)
+    assert on[0, 1] - off[0, 1] == pytest.approx(-expected, rel=1e-3)
+    assert expected > 0 and on[0, :2].sum() == pytest.approx(0.0, abs=1e-6)

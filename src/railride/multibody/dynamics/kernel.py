@@ -17,8 +17,8 @@ Arguments (all arrays, SI):
   table), s0, ds of the track table, V0 (m/s), dV/dt (m/s²), the curvature κ (1/m, > 0 to
   the left), the cant angle θ (rad, > 0 raising the outer rail), x of the leading wheelset
   from the car centre (m);
-- ``tab`` (8, ny): Δr, roll, angle left, angle right, f11 left, f22 left, f11 right,
-  f22 right (guidance/tables.py);
+- ``tab`` (10, ny): Δr, roll, angle left, angle right, f11 left, f22 left, f11 right,
+  f22 right, f23 left, f23 right (guidance/tables.py; f23 = 0 without the spin term);
 - ``track`` (2, ns): track alignment (m, left) and its slope along s, uniform from s0;
 - ``Db`` (nb, n), ``bx``, ``bf``: bump stop rows and their force table (|δ| → N);
 - ``Dd`` (nd, n), ``dmp`` (nd, 4): series dampers' rows and (k_series, c, v_blow-off, c_beyond);
@@ -35,8 +35,12 @@ In a curve the coordinates are taken in the frame that follows the track at the 
 (steady curving: the frame's rotation Vκ enters the creepages, the arc's offset κx²/2 and
 its heading κx each wheelset's position and lateral creepage).
 
-Creepages (Kalker, per wheel, spin neglected): ξ = ∓e0 ψ̇/V ∓ Δr/(2r0) (left/right),
-η = ẏ/V − ψ; forces on the wheel −f11 ξ, −f22 η, saturated towards μN by the
+Creepages (Kalker, per wheel): ξ = ∓e0 ψ̇/V ∓ Δr/(2r0) (left/right), η = ẏ/V − ψ, the
+spin about each contact normal (into the wheel, tilted by the contact angle δ towards the
+track centre) φ = ψ̇ cos δ/V ∓ sin δ/r with r = r0 ± Δr/2 (Garg & Dukkipati 1984, Dynamics of Railway
+Vehicle Systems, the wheelset's spin creepages);
+forces on the wheel −f11 ξ, −f22 η − f23 φ (the spin moment f33 φ neglected), saturated
+towards μN by the
 Johnson–Vermeulen law of ``railride.contact.creep``. The normal loads N = Q/cos δ carry the
 lateral components ∓Q tan δ (gravitational stiffness, flange force).
 """
@@ -167,8 +171,12 @@ def derivative(
         xiL = -e0 * (v[ipsi] / V + kappa) - 0.5 * dr / r0
         xiR = e0 * (v[ipsi] / V + kappa) + 0.5 * dr / r0
         eta = v[iy] / V + kappa * (lead - wx[w]) - q[ipsi]
-        fxL, fyL = -_at(tab, 4, i, th) * gL * xiL, -_at(tab, 5, i, th) * gL * eta
-        fxR, fyR = -_at(tab, 6, i, th) * gR * xiR, -_at(tab, 7, i, th) * gR * eta
+        phiL = v[ipsi] / V * np.cos(aL) - np.sin(aL) / (r0 + 0.5 * dr)
+        phiR = v[ipsi] / V * np.cos(aR) + np.sin(aR) / (r0 - 0.5 * dr)
+        fxL = -_at(tab, 4, i, th) * gL * xiL
+        fyL = -_at(tab, 5, i, th) * gL * eta - _at(tab, 8, i, th) * NL / nref * phiL
+        fxR = -_at(tab, 6, i, th) * gR * xiR
+        fyR = -_at(tab, 7, i, th) * gR * eta - _at(tab, 9, i, th) * NR / nref * phiR
         sL = johnson_vermeulen(np.hypot(fxL, fyL), mu * NL)
         sR = johnson_vermeulen(np.hypot(fxR, fyR), mu * NR)
         fxL, fyL, fxR, fyR = fxL * sL, fyL * sL, fxR * sR, fyR * sR

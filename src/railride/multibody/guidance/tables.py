@@ -5,6 +5,8 @@ From ``railride.contact``: the rigid contact geometry (rolling radius difference
 angles, wheelset roll), the Hertz ellipse at each contact point under the static wheel load
 N_ref, and Kalker's linear creep coefficients f11 = G a b C11, f22 = G a b C22 there (N).
 Under another normal load N the coefficients scale as (N/N_ref)^(2/3) (Hertz: a b ∝ N^(2/3)).
+With ``spin``, also the lateral–spin coefficient f23 = G (a b)^(3/2) C23 (N·m), which scales as
+N/N_ref; without it f23 = 0 (the spin creepage neglected, as in Wickens' classical wheelset).
 """
 
 from __future__ import annotations
@@ -41,9 +43,12 @@ class Guidance:
     r0: float
     normal_ref: float
     friction: float
+    f23_left: np.ndarray | None = None  # N·m; None: no spin term
+    f23_right: np.ndarray | None = None
 
     def packed(self) -> np.ndarray:
-        """(8, ny) array in the kernel's order (docs of dynamics/kernel.py)."""
+        """(10, ny) array in the kernel's order (docs of dynamics/kernel.py)."""
+        none = np.zeros_like(self.y)
         return np.vstack(
             [
                 self.delta_r,
@@ -54,6 +59,8 @@ class Guidance:
                 self.f22_left,
                 self.f11_right,
                 self.f22_right,
+                none if self.f23_left is None else self.f23_left,
+                none if self.f23_right is None else self.f23_right,
             ]
         )
 
@@ -71,11 +78,13 @@ def from_profiles(
     shear_modulus: float,
     poisson: float,
     friction: float,
+    spin: bool = False,
 ) -> Guidance:
     """Guidance of a wheel on a rail profile (``railride.contact.profiles`` names or files)
     under the static wheel load ``wheel_load`` (N), over ±y (m) up to the flange's steepest
     contact within y_max: beyond it a rigid wheelset would climb the flange, which the rail's
-    lateral compliance replaces in the dynamics (``rail_lateral_stiffness``)."""
+    lateral compliance replaces in the dynamics (``rail_lateral_stiffness``). ``spin``: with
+    Kalker's lateral–spin coefficient f23 (module docstring)."""
     rail_profile = load(rail, "rail")
     track = Track(
         load(wheel, "wheel"),
@@ -90,12 +99,13 @@ def from_profiles(
     table = contact_table(track, np.arange(-n, n + 1) * GRID)
     e_star = combined_modulus(2.0 * shear_modulus * (1.0 + poisson), poisson)
     sums = table.curvature_sums()
-    coefficients = []
+    coefficients, spins = [], []
     for A, B in (sums[:2], sums[2:]):
         patch = ellipse(A, np.maximum(B, MIN_CURVATURE_RATIO * A), wheel_load, e_star)
-        c11, c22, _ = kalker_coefficients(patch.a / patch.b, poisson)
+        c11, c22, c23 = kalker_coefficients(patch.a / patch.b, poisson)
         ab = shear_modulus * patch.a * patch.b
         coefficients += [ab * c11, ab * c22]
+        spins.append(ab * np.sqrt(patch.a * patch.b) * c23 if spin else None)
     centre = n  # y = 0
     return Guidance(
         y=table.y,
@@ -111,6 +121,8 @@ def from_profiles(
         r0=float(table.r_left[centre]),
         normal_ref=wheel_load,
         friction=friction,
+        f23_left=spins[0],
+        f23_right=spins[1],
     )
 
 

@@ -67,6 +67,7 @@ def load(name_or_path: str) -> Dynamics:
         shear_modulus=c.shear_modulus,
         poisson=c.poisson,
         friction=c.friction,
+        spin=c.spin,
     )
     b, d = p.bump_stop, p.lateral_damper
     bogies = tuple(enumerate(bogie_x(p), 1))

@@ -178,6 +178,7 @@ class Contact(Strict):
     poisson: float = Field(ge=0.0, le=0.5)
     y_max: float = Positive  # m, the contact table's half range (cut at the flange)
     rail_lateral_stiffness: float = Positive  # N/m, beyond the flange's steepest contact
+    spin: bool = False  # Kalker's lateral–spin creep term f23 (off: spin neglected)
 
 
 class FullVehicle(Strict):
