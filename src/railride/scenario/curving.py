@@ -22,78 +22,41 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pydantic import Field
 
 from railride.analysis.loops import sensitivity_peak
 from railride.control import tilt_margins
 from railride.control.servo import ServoSpec, TiltServo
-from railride.control.tilt import STRATEGIES, Gains, TiltController, TiltSettings, TiltSystem
+from railride.control.tilt import Gains, TiltController, TiltSettings, TiltSystem
 from railride.engine import discretize, simulate, state_space
 from railride.errors import InputError
-from railride.files import Strict, read_toml, validate
 from railride.limits import bound
 from railride.model.assembly import GRAVITY, LinearModel, assemble
 from railride.model.checks import check_vehicle
 from railride.model.outputs import Output
 from railride.model.statics import static_response
-from railride.scenario.schema import MAX_SPEED_KMH, vehicle_for
+from railride.scenario.curving_schema import (  # noqa: F401 (public names, importable here)
+    COARSEST_DT,
+    CONTACTS,
+    FINEST_DT,
+    CurvingScenario,
+    Irregularity,
+    TiltSection,
+    Train,
+    load_scenario,
+)
+from railride.scenario.schema import vehicle_for
 from railride.track.frame import frame_motion_along
 from railride.track.irregularities import synthesise
 from railride.track.linefile import resolve_line
 from railride.track.quasistatic import plane_acceleration
 
-# Coarsest step: P_CT of examples/jungang-tilting.toml (precedence tilt) differs from its
-# value at 0.001 s by at most 0.97 points at 0.01 s, 4.8 at 0.02 s, 16 at 0.05 s, 48 at 0.1 s
-# [measured, docs/files.md].
-COARSEST_DT = 0.01  # s
-FINEST_DT = 1e-4  # s: a finer step is named as the cause of a run too long
+if TYPE_CHECKING:
+    from railride.scenario.curving_contact import ContactCar, Records
+
 FLOOR_HEIGHT = 1.1  # m above rail: passenger floor of the car body [rec: usual 1.1-1.25 m]
-
-
-class TiltSection(Strict):
-    strategy: str = "precedence"
-    compensation: float = 0.65
-    filter_hz: float = Field(default=0.5, gt=0)
-    loop_rate: float = Field(
-        default=0.4, gt=0
-    )  # 1/s, nulling integral loop (docs/tilt.md: margins)
-    precedence_m: float | None = None  # m, default: this car's front bogie from the leading one
-    preview_s: float | None = None  # s, default: the servo's lag 2ζ/ω_a
-    position_error_m: float = 0.0  # preview: track-database position error
-    deadband_deg: float = Field(default=0.2, ge=0)
-    max_angle_deg: float | None = None  # default: the vehicle's tilt.max_angle_deg
-    assess: list[str] = []  # strategies to run again for the assessment table
-
-
-class Train(Strict):
-    cars: int = Field(default=6, ge=1)  # TTX: 6-car prototype
-    position: int = Field(default=1, ge=1)  # this car, 1 = leading
-
-
-class Irregularity(Strict):
-    enabled: bool = True
-    family: str = "german"
-    level: str | int = "low"
-    seed: int = 1
-    wavelength_min: float | None = None
-    wavelength_max: float | None = None
-
-
-class CurvingScenario(Strict):
-    kind: str
-    name: str = "curving"
-    vehicle: str
-    line: str
-    speed_kmh: float | None = Field(default=None, gt=0, le=MAX_SPEED_KMH)  # default: the line speed
-    start_km: float | None = None
-    end_km: float | None = None
-    dt: float = Field(default=0.001, gt=0)
-    tilt: TiltSection = TiltSection()
-    train: Train = Train()
-    irregularity: Irregularity = Irregularity()
 
 
 @dataclass
@@ -107,6 +70,7 @@ class Run:
     hits: dict[str, int]
     margins: dict | None = None
     loop: tuple | None = None  # (f (Hz), L(f)) of the tilt loop, None without feedback
+    contact: Records | None = None  # wheel-rail: this strategy's records on contact
 
 
 @dataclass
@@ -128,47 +92,6 @@ class CurvingResult:
     locked: dict[str, np.ndarray] | None = (
         None  # tilting car, tilt held at 0: track-driven response
     )
-
-
-def load_scenario(path: Path) -> tuple[CurvingScenario, str]:
-    source = str(path)
-    scenario = validate(CurvingScenario, read_toml(path), source)
-    if scenario.dt > COARSEST_DT:
-        raise InputError(
-            f"{scenario.dt:g} s is too coarse for the tilt loop and P_CT (at 0.02 s "
-            "P_CT moves 4.8 points from its value at 0.001 s, at 0.05 s 16); use "
-            f"dt <= {COARSEST_DT:g} s",
-            source=source,
-            key="dt",
-        )
-    t = scenario.tilt
-    if not 0.0 <= t.compensation <= 1.0:
-        raise InputError(
-            f"must be between 0 and 1, got {t.compensation}", source=source, key="tilt.compensation"
-        )
-    for key, value in (
-        ("tilt.strategy", t.strategy),
-        *((f"tilt.assess[{i}]", s) for i, s in enumerate(t.assess)),
-    ):
-        if value not in STRATEGIES:
-            raise InputError(
-                f"unknown strategy {value!r}; expected one of: {', '.join(STRATEGIES)}",
-                source=source,
-                key=key,
-            )
-    if t.max_angle_deg is not None and not t.max_angle_deg > 0:
-        raise InputError(
-            f"tilt limit must be > 0 degrees, got {t.max_angle_deg}",
-            source=source,
-            key="tilt.max_angle_deg",
-        )
-    if scenario.train.position > scenario.train.cars:
-        raise InputError(
-            f"car {scenario.train.position} of a {scenario.train.cars}-car train",
-            source=source,
-            key="train.position",
-        )
-    return scenario, source
 
 
 def outputs_for(model: LinearModel) -> list[Output]:
@@ -284,6 +207,7 @@ class Setup:
     section: tuple[float, float]  # (s0, s1), m along the line
     train_length: float  # m
     bogie_half_spacing: float  # m
+    contact: ContactCar | None = None  # wheel-rail: the car on its wheelsets
 
 
 def prepare(scenario: CurvingScenario, source: str, vehicle=None) -> Setup:
@@ -315,9 +239,14 @@ def prepare(scenario: CurvingScenario, source: str, vehicle=None) -> Setup:
     s0, s1 = _section(scenario, line, source)
     model = assemble(vehicle.description)
     check_vehicle(model, vehicle.path)
+    contact = None
+    if scenario.contact == "wheel-rail":
+        from railride.scenario.curving_contact import contact_car
+
+        contact = contact_car(vehicle, source, FLOOR_HEIGHT)
     outputs = outputs_for(model)
     _check_size(scenario, model, outputs, (s1 - s0 + d) / (v * scenario.dt), source)
-    return Setup(vehicle, line, model, outputs, float(v), float(d), (s0, s1), length, lb)
+    return Setup(vehicle, line, model, outputs, float(v), float(d), (s0, s1), length, lb, contact)
 
 
 def run(
@@ -385,6 +314,10 @@ def run(
                 s_ext[:n_t],
             )
         )
+    if setup.contact is not None:
+        from railride.scenario.curving_contact import replay
+
+        runs = [replay(setup.contact, r, line, irr, s0, v, scenario.dt, progress) for r in runs]
     return CurvingResult(
         scenario,
         source,
@@ -498,5 +431,5 @@ def _tilt_run(
         margins.update(sensitivity_peak(*loop))
     commands, y_cmd = system_ctl.run_superposed(dm, np.array(exo), rows, commanded)
     out = dict(zip(names, y0 + y_cmd, strict=False))
-    out["bolster_1"] = commands[0]
+    out.update({f"bolster_{j + 1}": c for j, c in enumerate(commands[::2])})  # (w, wdot)
     return Run(strategy, out, commands[0], system_ctl.servo.hits, margins, loop)

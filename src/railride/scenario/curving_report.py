@@ -24,6 +24,7 @@ from railride.comfort.en12299 import P_CT_CASE_NOTES, UNVERIFIED, p_ct_transitio
 from railride.comfort.sperling import wz_lines_weighted
 from railride.files import staged_folder, write_json
 from railride.model.assembly import GRAVITY
+from railride.scenario import curving_safety
 
 TABLE_6 = {"non-tilting (formula)": 1.96, "tilting": 0.93, "non-tilting (simulated)": 2.0}
 MARGIN = 50.0  # m before BTC and after ETC, for the per-curve peaks [R: this package's]
@@ -69,6 +70,10 @@ def curve_rows(result, run) -> list[dict]:
                 ],
             }
         )
+        if "floor_ay_follow" in o:  # on contact: the follow model's beside it
+            rows[-1]["floor_steady_follow_m_s2"] = float(np.mean(o["floor_ay_follow"][mid]))
+        if run.contact is not None:
+            rows[-1].update(curving_safety.curve_safety(result, run, c))
     return rows
 
 
@@ -139,12 +144,15 @@ def table6(rows: list[dict]) -> dict | None:
     if not match:
         return None
     r = match[0]
-    return {
+    out = {
         "curve": r["curve"],
         "track_plane_m_s2": abs(r["track_plane_m_s2"]),
         "floor_steady_m_s2": abs(r["floor_steady_m_s2"]),
         "table_6_m_s2": TABLE_6,
     }
+    if "floor_steady_follow_m_s2" in r:
+        out["floor_steady_follow_m_s2"] = abs(r["floor_steady_follow_m_s2"])
+    return out
 
 
 def summary(result) -> dict:
@@ -168,6 +176,7 @@ def summary(result) -> dict:
         "line": result.line.name,
         "speed_kmh": result.speed * 3.6,
         "tilting": result.tilting,
+        "contact": result.scenario.contact,
         "compensation": result.compensation,
         "suspension_roll_coefficient": result.suspension_roll,
         "runs": runs,
@@ -187,6 +196,8 @@ UNITS = {
     "car_roll_rate": "rad/s",
     "car_y": "m",
     "bolster_1": "rad",
+    "bolster_2": "rad",
+    "floor_ay_follow": "m/s^2",
     "bolster_torque_1": "N m",
     "bolster_torque_2": "N m",
 }
@@ -278,6 +289,9 @@ def tables(data: dict) -> list[Table]:
         )
     out.append(assess)
     out.append(_margins_table(data["runs"]))
+    safety = curving_safety.table(data)
+    if safety is not None:
+        out.append(safety)
     return out
 
 
@@ -354,6 +368,7 @@ def write(result, out: Path) -> dict:
             ]
         )
         variables[name] = (("strategy", "time"), stacked, {"units": UNITS.get(name, "")})
+    variables.update(curving_safety.netcdf_variables(result, result.t[::step]))
     coords = {
         "time": ("time", result.t[::step], {"units": "s"}),
         "strategy": ("strategy", [run.strategy for run in result.runs]),
@@ -362,6 +377,8 @@ def write(result, out: Path) -> dict:
         write_json(staging / "summary.json", data)
         xr.Dataset(variables, coords).to_netcdf(staging / "timeseries.nc", engine="scipy")
         plot_lateral(result, staging / "lateral.png")
+        if any(run.contact is not None for run in result.runs):
+            curving_safety.plot(result, staging / "safety.png")
         for run in result.runs:
             if run.loop is not None:
                 loop_plot(

@@ -22,6 +22,13 @@ Elements, per bogie:
 
 The frame's accelerations reach every body at its own position (``frame``), see
 `railride.model.assembly`.
+
+On wheel–rail contact (``build(..., on_contact=True)``, the optional ``[wheelset]`` and
+``[contact]`` sections, the same as a full vehicle's, `railride.multibody.vehicle.layout`):
+the four wheelsets are bodies (lateral, roll, yaw; cg at the wheel radius) and the primary
+elements join them to the bogie frames instead of the track inputs; the multibody package
+ties their roll to their lateral position and guides them by the contact tables
+(`railride.scenario.curving_contact`).
 """
 
 from __future__ import annotations
@@ -39,6 +46,7 @@ from railride.model.description import (
     MountedPoint,
     SpringDamper,
 )
+from railride.multibody.vehicle.layout import Contact, Mass
 
 BOGIE_LABELS = ("front bogie", "rear bogie")
 
@@ -110,6 +118,14 @@ class TiltingVehicle(Strict):
     primary: Primary
     secondary: Secondary
     tilt: Tilt
+    wheelset: Mass | None = None  # needed on wheel–rail contact only
+    contact: Contact | None = None  # profiles, gauge, friction: wheel–rail contact only
+
+    def axle_load(self) -> float:
+        """Static vertical load of one wheelset on the rails (N); needs ``wheelset``."""
+        assert self.wheelset is not None
+        total = self.car_body.mass + 2 * self.bogie.mass + 4 * self.wheelset.mass
+        return total * GRAVITY / 4.0
 
     def car_cg_height(self) -> float:
         """Car body CG above rail (m): h_b + h2 + h1."""
@@ -117,8 +133,11 @@ class TiltingVehicle(Strict):
         return g.bogie_cg_height + g.secondary_above_bogie_cg + g.car_cg_above_secondary
 
 
-def build(v: TiltingVehicle, name: str, source: str = "") -> ModelDescription:
-    """Bodies and elements of the 9-DOF tilting (or non-tilting) car."""
+def build(
+    v: TiltingVehicle, name: str, source: str = "", on_contact: bool = False
+) -> ModelDescription:
+    """Bodies and elements of the 9-DOF tilting (or non-tilting) car; ``on_contact``: with
+    the four wheelsets as bodies (needs the ``wheelset`` and ``contact`` sections)."""
     g = v.geometry
     car = Body(
         "car_body",
@@ -143,25 +162,47 @@ def build(v: TiltingVehicle, name: str, source: str = "") -> ModelDescription:
             )
         )
         for j, xw in enumerate((xb + g.wheelbase_half, xb - g.wheelbase_half)):
-            elements += _primary(v, bogie, 2 * i + j + 1, xw)
+            n = 2 * i + j + 1
+            if on_contact:
+                assert v.wheelset is not None and v.contact is not None
+                w = v.wheelset
+                bodies.append(
+                    Body(
+                        f"wheelset_{n}",
+                        f"wheelset {n}",
+                        w.mass,
+                        (w.roll_inertia, 1.0, w.yaw_inertia),
+                        (xw, 0.0, v.contact.wheel_radius),
+                        ("y", "roll", "yaw"),
+                    )
+                )
+            elements += _primary(v, bogie, n, xw, on_contact)
         elements += _secondary(v, bogie, i + 1, xb)
     return ModelDescription(
         name, tuple(bodies), tuple(elements), (), source, frame=("y", "roll", "yaw")
     )
 
 
-def _primary(v: TiltingVehicle, bogie: str, n: int, xw: float) -> list[SpringDamper]:
+def _primary(
+    v: TiltingVehicle, bogie: str, n: int, xw: float, on_contact: bool
+) -> list[SpringDamper]:
     g, p = v.geometry, v.primary
     z = g.bogie_cg_height + g.primary_above_bogie_cg
     load = (v.car_body.mass / 2 + v.bogie.mass) * GRAVITY / 4
+
+    def end(channel: str, rail: str, point) -> InputPoint | BodyPoint:
+        """The wheelset end of a primary element: the wheelset body or the track input."""
+        return BodyPoint(f"wheelset_{n}", point) if on_contact else InputPoint(channel, xw, rail)
+
     out = []
     for side, sign in SIDES:
-        at = BodyPoint(bogie, (xw, sign * g.primary_half_spacing, z))
+        point = (xw, sign * g.primary_half_spacing, z)
+        at = BodyPoint(bogie, point)
         out += [
             SpringDamper(
                 f"primary_lateral_{n}_{side}",
                 "primary lateral",
-                InputPoint(f"y:w{n}", xw, "centre"),
+                end(f"y:w{n}", "centre", point),
                 at,
                 (0, 1, 0),
                 p.lateral_stiffness,
@@ -170,7 +211,7 @@ def _primary(v: TiltingVehicle, bogie: str, n: int, xw: float) -> list[SpringDam
             SpringDamper(
                 f"primary_vertical_{n}_{side}",
                 "primary vertical",
-                InputPoint(f"z:w{n}.{side}", xw, side),
+                end(f"z:w{n}.{side}", side, point),
                 at,
                 (0, 0, 1),
                 p.vertical_stiffness,
@@ -180,7 +221,7 @@ def _primary(v: TiltingVehicle, bogie: str, n: int, xw: float) -> list[SpringDam
             SpringDamper(
                 f"primary_longitudinal_{n}_{side}",
                 "primary longitudinal",
-                InputPoint(f"x:w{n}.{side}", xw, side),
+                end(f"x:w{n}.{side}", side, point),
                 at,
                 (1, 0, 0),
                 p.longitudinal_stiffness,

@@ -61,27 +61,39 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
     x = out[-1]
     ys = [dynamics.index(f"{w}.y") for w in dynamics.wheelsets]
     steady = bool(np.abs(out[-100:, ys] - x[ys]).max() < STEADY)
-    forces = dynamics.wheel_forces(x, speed, kappa, theta)
-    left, right, QL, QR = forces.T
-    g = dynamics.guidance
-    transfer = g.r0 * (left + right) / (2 * g.e0)
-    q = np.stack([QL - transfer, QR + transfer], axis=1)
-    lead = dynamics.lead_x
-    xw = lead - dynamics.wx
-    yaw = np.array([x[dynamics.index(f"{w}.yaw")] for w in dynamics.wheelsets])
-    axle = float(dynamics.load[0])
+    safety = wheel_safety(dynamics, x, dynamics.wheel_forces(x, speed, kappa, theta), kappa)
     return Curving(
         radius=radius,
         cant=theta,
         speed=speed,
-        y=np.stack([-left, right], axis=1),
-        q=q,
-        q0=0.5 * axle,
-        sum_y=left + right,
-        prudhomme=10e3 + axle / 3.0,
-        angle_of_attack=yaw - kappa * xw,
-        lateral=x[ys] - 0.5 * kappa * xw**2,
+        y=safety["y"],
+        q=safety["q"],
+        q0=safety["q0"],
+        sum_y=safety["sum_y"],
+        prudhomme=safety["prudhomme"],
+        angle_of_attack=safety["angle_of_attack"],
+        lateral=x[ys] - 0.5 * kappa * (dynamics.lead_x - dynamics.wx) ** 2,
         steady=steady,
-        total_lateral=float(np.sum(left + right)),
+        total_lateral=float(np.sum(safety["sum_y"])),
         non_compensated=speed**2 * kappa - G * theta,
     )
+
+
+def wheel_safety(dynamics: Dynamics, x: np.ndarray, forces: np.ndarray, kappa: float) -> dict:
+    """The safety quantities of every wheel at state ``x`` (``Dynamics.wheel_forces`` gives
+    ``forces``, (nw, 4)) in a curve of ``kappa`` (1/m, the track-following frame at the car
+    centre): "y" and "q" (nw, 2) N, "sum_y" (nw,) N, "angle_of_attack" (nw,) rad, "q0" and
+    "prudhomme" N (the module's docstring defines them)."""
+    left, right, QL, QR = forces.T
+    g = dynamics.guidance
+    transfer = g.r0 * (left + right) / (2 * g.e0)
+    yaw = np.array([x[dynamics.index(f"{w}.yaw")] for w in dynamics.wheelsets])
+    axle = float(dynamics.load[0])
+    return {
+        "y": np.stack([-left, right], axis=1),
+        "q": np.stack([QL - transfer, QR + transfer], axis=1),
+        "q0": 0.5 * axle,
+        "sum_y": left + right,
+        "prudhomme": 10e3 + axle / 3.0,
+        "angle_of_attack": yaw - kappa * (dynamics.lead_x - dynamics.wx),
+    }

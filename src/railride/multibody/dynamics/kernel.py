@@ -22,7 +22,9 @@ Arguments (all arrays, SI):
 - ``Db`` (nb, n), ``bx``, ``bf``: bump stop rows and their force table (|δ| → N);
 - ``Dd`` (nd, n), ``dmp`` (nd, 4): series dampers' rows and (k_series, c, v_blow-off, c_beyond);
 - ``lateral_mass`` (n): the mass on each lateral coordinate (0 elsewhere), loaded by the
-  curve's non-compensated acceleration V²κ − gθ; ``wheel`` (nw, 4) an output (below).
+  curve's non-compensated acceleration V²κ − gθ; ``force`` (n) a generalised force held
+  constant over the call (N, N·m: zeros, or e.g. a tilt actuator's load); ``wheel`` (nw, 4)
+  an output (below).
 
 In a curve the coordinates are taken in the frame that follows the track at the car centre
 (steady curving: the frame's rotation Vκ enters the creepages, the arc's offset κx²/2 and
@@ -117,6 +119,7 @@ def derivative(
     Dd,
     dmp,
     lateral_mass,
+    force,
     wheel,
 ):
     """dx/dt of the full vehicle at time t (s) into ``dx``; each wheelset's lateral forces of
@@ -129,7 +132,7 @@ def derivative(
     kappa, cant, lead = geo[11], geo[12], geo[13]
     V = V0 + acc * t
     s_lead = V0 * t + 0.5 * acc * t * t
-    f = -(K @ q) - (C @ v)
+    f = force - (K @ q) - (C @ v)
     if kappa != 0.0 or cant != 0.0:  # the curve's non-compensated acceleration, inertial
         for j in range(n):
             f[j] -= lateral_mass[j] * (V * V * kappa - G * cant)

@@ -77,10 +77,16 @@ class Dynamics:
         return replace(self, track=table, track_start=start, track_step=step)
 
     def args(
-        self, speed: float, deceleration: float = 0.0, curvature: float = 0.0, cant: float = 0.0
+        self,
+        speed: float,
+        deceleration: float = 0.0,
+        curvature: float = 0.0,
+        cant: float = 0.0,
+        force: np.ndarray | None = None,
     ) -> tuple:
         """The kernel's arguments after (t, x, dx) at ``speed`` (m/s), changing by
-        −``deceleration`` (m/s²), in a curve of ``curvature`` (1/m) and ``cant`` (rad)."""
+        −``deceleration`` (m/s²), in a curve of ``curvature`` (1/m) and ``cant`` (rad), with
+        the constant generalised ``force`` (N, N·m; shape (ndof,), default none)."""
         g = self.guidance
         geo = np.array(
             [
@@ -121,6 +127,7 @@ class Dynamics:
             self.Dd,
             self.dmp,
             self.lateral_mass,
+            np.zeros(self.ndof) if force is None else np.asarray(force, dtype=float),
             np.zeros((self.wx.size, 4)),
         )
 

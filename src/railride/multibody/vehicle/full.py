@@ -8,14 +8,32 @@ from pathlib import Path
 
 from railride.errors import InputError
 from railride.multibody.dynamics.system import Dynamics, build
-from railride.multibody.guidance.tables import from_profiles
-from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x
+from railride.multibody.guidance.tables import Guidance, from_profiles
+from railride.multibody.vehicle.layout import Contact, FullVehicle, axle_load, bogie_x
 
 
 def shipped() -> list[str]:
     """Names of the full vehicles that ship with the package."""
     folder = resources.files("railride.multibody").joinpath("vehicles")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def contact_guidance(c: Contact, wheel_load: float) -> Guidance:
+    """The guidance tables of a vehicle file's ``[contact]`` section under the static
+    ``wheel_load`` (N)."""
+    return from_profiles(
+        c.wheel,
+        c.rail,
+        inclination=c.inclination,
+        gauge=c.gauge,
+        flange_back=c.flange_back,
+        r0=c.wheel_radius,
+        y_max=c.y_max,
+        wheel_load=wheel_load,
+        shear_modulus=c.shear_modulus,
+        poisson=c.poisson,
+        friction=c.friction,
+    )
 
 
 def load(name_or_path: str) -> Dynamics:
@@ -46,19 +64,7 @@ def load(name_or_path: str) -> Dynamics:
             key="layout",
         )
     c = p.contact
-    guidance = from_profiles(
-        c.wheel,
-        c.rail,
-        inclination=c.inclination,
-        gauge=c.gauge,
-        flange_back=c.flange_back,
-        r0=c.wheel_radius,
-        y_max=c.y_max,
-        wheel_load=axle_load(p) / 2,
-        shear_modulus=c.shear_modulus,
-        poisson=c.poisson,
-        friction=c.friction,
-    )
+    guidance = contact_guidance(c, axle_load(p) / 2)
     b, d = p.bump_stop, p.lateral_damper
     bogies = tuple(enumerate(bogie_x(p), 1))
     return build(

@@ -1,0 +1,119 @@
+"""The safety quantities of a curving run on wheel–rail contact, per curve, beside the
+comfort ones (`railride.scenario.curving_report`): summary rows, table, NetCDF variables
+and safety.png.
+
+Per curve (car centre from BTC − 50 m to ETC + 50 m, the comfort window), over the four
+wheelsets: the largest Y/Q of any wheel (Y towards that rail's field side: a flange
+pressing its rail gives Y > 0) against Nadal's limit (tan δ − μ)/(1 + μ tan δ) at the
+flange's steepest contact angle δ of the guidance table and the friction μ; the largest
+|ΣY| of an axle against Prud'homme's 10 kN + P/3 (P the static axle load); the largest
+unloading ΔQ/Q0; the largest |angle of attack| (wheelset yaw against the local track).
+Definitions: `railride.multibody.analysis.curving`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from rich.table import Table
+
+MARGIN = 50.0  # m before BTC and after ETC, the comfort rows' window [R: this package's]
+
+
+def curve_safety(result, run, curve) -> dict:
+    """The safety columns of ``curve`` (a `railride.track` curve) for ``run`` on contact."""
+    c = run.contact
+    s = result.s_car[0] + result.speed * c.t
+    window = (s >= curve.btc - MARGIN) & (s <= curve.etc + MARGIN)
+    f = {k: v[window] for k, v in c.safety.items()}
+    y_q = np.array([v for k, v in f.items() if k.startswith("y_over_q_")])
+    unloading = np.array([v for k, v in f.items() if k.startswith("unloading_")])
+    sum_y = np.array([v for k, v in f.items() if k.startswith("sum_y_")])
+    attack = np.array([v for k, v in f.items() if k.startswith("attack_")])
+    lift = bool((unloading >= 1.0).any())
+    return {
+        "y_over_q_max": None if np.isnan(y_q).all() else float(np.nanmax(y_q)),
+        "nadal_limit": c.limits["nadal"],
+        "sum_y_max_kN": float(np.abs(sum_y).max()) / 1e3,
+        "prudhomme_kN": c.limits["prudhomme_N"] / 1e3,
+        "unloading_max": float(unloading.max()),
+        "angle_of_attack_max_mrad": 1e3 * float(np.abs(attack).max()),
+        "wheel_lift": lift,
+    }
+
+
+def table(data: dict) -> Table | None:
+    """The per-curve safety table of every run on contact, or None."""
+    runs = [r for r in data["runs"] if r["curves"] and "y_over_q_max" in r["curves"][0]]
+    if not runs:
+        return None
+    first = runs[0]["curves"][0]
+    grid = Table(
+        title=f"Wheel–rail safety per curve: Nadal limit Y/Q {first['nadal_limit']:.2f}, "
+        f"Prud'homme ΣY {first['prudhomme_kN']:.1f} kN"
+    )
+    for col in ("run", "curve", "R (m)", "Y/Q max", "ΣY max (kN)", "ΔQ/Q0 max", "AoA (mrad)"):
+        grid.add_column(col, justify="left" if col == "run" else "right")
+    for run in runs:
+        for r in run["curves"]:
+            yq = "lift" if r["y_over_q_max"] is None else f"{r['y_over_q_max']:.3f}"
+            grid.add_row(
+                run["strategy"],
+                str(r["curve"]),
+                f"{r['radius_m']:.0f}",
+                yq,
+                f"{r['sum_y_max_kN']:.1f}",
+                f"{r['unloading_max']:.3f}",
+                f"{r['angle_of_attack_max_mrad']:.2f}",
+            )
+    return grid
+
+
+def netcdf_variables(result, times: np.ndarray) -> dict[str, tuple]:
+    """The safety records of every run on contact at ``times`` (s), (strategy, time)."""
+    runs = [r for r in result.runs if r.contact is not None]
+    if not runs:
+        return {}
+    units = {"y_over_q": "1", "unloading": "1", "sum_y": "N", "attack": "rad"}
+    out = {}
+    for name in runs[0].contact.safety:
+        stacked = np.array([np.interp(times, r.contact.t, r.contact.safety[name]) for r in runs])
+        unit = next(u for prefix, u in units.items() if name.startswith(prefix))
+        out[name] = (("strategy", "time"), stacked, {"units": unit})
+    return out
+
+
+def plot(result, path: Path) -> None:
+    """safety.png: along the line, the largest Y/Q of the wheels against Nadal's limit,
+    the largest |ΣY| of the axles against Prud'homme's, the largest ΔQ/Q0, per run."""
+    from railride.scenario.plots import envelope, plt, style
+
+    runs = [r for r in result.runs if r.contact is not None]
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(12, 9))
+    fig.suptitle(f"{result.scenario.name}: wheel–rail safety at {3.6 * result.speed:.0f} km/h")
+    limits = runs[0].contact.limits
+    for k, run in enumerate(runs):
+        c = run.contact
+        km = result.line.km(result.s_car[0] + result.speed * c.t)
+
+        def largest(prefix: str, records=c.safety) -> np.ndarray:
+            return np.nanmax(
+                np.abs([v for n, v in records.items() if n.startswith(prefix)]), axis=0
+            )
+
+        axes[0].plot(*envelope(km, largest("y_over_q_")), **style(k), label=run.strategy)
+        axes[1].plot(*envelope(km, largest("sum_y_") / 1e3), **style(k), label=run.strategy)
+        axes[2].plot(*envelope(km, largest("unloading_")), **style(k), label=run.strategy)
+    axes[0].axhline(limits["nadal"], color="r", lw=0.8, label="Nadal limit")
+    axes[1].axhline(limits["prudhomme_N"] / 1e3, color="r", lw=0.8, label="Prud'homme")
+    for ax, label in zip(
+        axes, ("|Y/Q| max of the wheels", "|ΣY| max of the axles (kN)", "ΔQ/Q0 max"), strict=True
+    ):
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("position on the line (km)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
