@@ -9,6 +9,7 @@ import json
 import math
 import re
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -147,3 +148,33 @@ def test_wheel_rail_without_profiles_names_the_key_and_the_vehicle(tmp_path):
     with pytest.raises(InputError, match=r"contact.*wheel and rail profiles.*bare\.toml") as e:
         prepare(*load_scenario(scenario))
     assert e.value.key == "contact"
+
+
+def test_the_track_table_holds_the_clothoids_cubic_offset(tmp_path):
+    """On a clothoid κ = κ'·(s − s0) the track at distance x ahead of the car centre s_c lies
+    κ(s_c)·x²/2 + κ'·x³/6 off the centre's tangent (and moves at κ'·x²/2 per m); the kernel
+    adds the arc κ_chunk·x²/2 itself, so the table holds the rest, for every wheelset."""
+    from types import SimpleNamespace
+
+    from railride.scenario.curving_contact import _TrackTable
+    from railride.track.linefile import resolve_line
+
+    path = tmp_path / "line.toml"
+    path.write_text(LINE)
+    line = resolve_line(str(path))
+    rate = 1.0 / (RADIUS * 100.0)  # κ' (1/m²) over the 100 m clothoid from s = 100 m
+    dyn = SimpleNamespace(lead_x=10.05, wx=np.array([0.0, 2.6, 17.5, 20.1]))
+    table = _TrackTable(dyn, line, None, 140.0, 160.0, SPEED)
+    s_car = 150.0
+    kappa_chunk = rate * (s_car - 100.0)
+    values, start, step = table.at(s_car, kappa_chunk)
+    nodes = start + step * np.arange(values.shape[1])
+    for wx in dyn.wx:
+        x = dyn.lead_x - wx
+        near = np.abs(nodes + wx - 0.5 * SPEED * 0.01) < 0.5 * SPEED * 0.01
+        s_c = s_car + dyn.lead_x + nodes[near] - x
+        expected = (rate * (s_c - 100.0) - kappa_chunk) * x * x / 2 + rate * x**3 / 6
+        assert values[0, near] == pytest.approx(expected, abs=1e-9)
+        assert values[1, near] == pytest.approx(rate * x * x / 2, abs=1e-9)
+        assert near.sum() >= 1  # the nodes this wheelset reads in the chunk
+    assert rate * 10.05**3 / 6 > 8e-4  # m: the cubic term is 0.85 mm at the leading wheelset

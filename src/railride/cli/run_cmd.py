@@ -65,6 +65,7 @@ def _run_curving(scenario: Path, out: Path, quiet: bool) -> None:
             "P_CT constants, filters and windows are unverified [R]; "
             f"results in {out}/ (summary.json, timeseries.nc, lateral.png"
             + (", tilt_loop_<strategy>.png" if any(r.loop for r in result.runs) else "")
+            + (", safety.png" if any(r.contact is not None for r in result.runs) else "")
             + ")"
         )
 

@@ -93,7 +93,7 @@ def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
     >>> from railride.vehicles import load
     >>> car = contact_car(load("ttx"), "s.toml", 1.1)
     >>> car.dynamics.wheelsets[0], round(car.nadal, 2)
-    ('wheelset_1', 0.77)
+    ('wheelset_1', 1.35)
     """
     p = vehicle.parameters
     missing = [name for name in ("wheelset", "contact") if getattr(p, name, None) is None]

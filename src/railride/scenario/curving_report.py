@@ -417,7 +417,17 @@ def plot_lateral(result, path: Path) -> None:
         )
     for k, run in enumerate(result.runs):
         name = f"floor, tilting: {run.strategy}" if result.tilting else "floor"
+        if run.contact is not None:
+            name += " (wheel-rail)"
         top.plot(*envelope(km, run.outputs["floor_ay"]), **style(k), label=name)
+        if "floor_ay_follow" in run.outputs:  # on contact: the follow model's beside it
+            top.plot(
+                *envelope(km, run.outputs["floor_ay_follow"]),
+                color="0.3",
+                lw=0.6,
+                ls=":",
+                label=f"floor, {run.strategy} (wheelsets following the track)",
+            )
     top.set_ylabel("lateral acceleration (m/s²)")
     top.set_title(
         "car body floor at the car centre, 1.1 m above rail"
