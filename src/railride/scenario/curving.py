@@ -15,7 +15,11 @@ wheelset yawed with the alignment. All with their rates (v·d/ds).
 
 The run: the track-driven response of the plant (all outputs, modal fast path), then the
 tilt loop on the command-driven part alone (`TiltSystem.run_superposed`, compiled; the
-plant is linear), whose outputs added to the track-driven ones are the full outputs. Results: `railride.scenario.curving_report`.
+plant is linear), whose outputs added to the track-driven ones are the full outputs.
+With ``contact = "wheel-rail"`` every strategy runs again with its wheelsets on wheel–rail
+contact and its tilt loop closed there (`railride.scenario.curving_contact`), the follow
+run's floor kept beside it. The file's schema: `railride.scenario.curving_schema`.
+Results: `railride.scenario.curving_report` and `curving_safety`.
 """
 
 from __future__ import annotations
@@ -71,6 +75,7 @@ class Run:
     margins: dict | None = None
     loop: tuple | None = None  # (f (Hz), L(f)) of the tilt loop, None without feedback
     contact: Records | None = None  # wheel-rail: this strategy's records on contact
+    measured: tuple | None = None  # the tilt loop's (exo (n_measured, n_t), rows)
 
 
 @dataclass
@@ -315,9 +320,14 @@ def run(
             )
         )
     if setup.contact is not None:
-        from railride.scenario.curving_contact import replay
+        from railride.scenario.curving_contact import on_contact
 
-        runs = [replay(setup.contact, r, line, irr, s0, v, scenario.dt, progress) for r in runs]
+        for j, r in enumerate(runs):
+            progress(f"wheel-rail contact: {r.strategy}")
+            tilt = None
+            if r.measured is not None:
+                tilt = (tilt_system(scenario, r.strategy, params, g, d), *r.measured)
+            runs[j] = on_contact(setup.contact, r, tilt, line, irr, s0, v, scenario.dt)
     return CurvingResult(
         scenario,
         source,
@@ -432,4 +442,5 @@ def _tilt_run(
     commands, y_cmd = system_ctl.run_superposed(dm, np.array(exo), rows, commanded)
     out = dict(zip(names, y0 + y_cmd, strict=False))
     out.update({f"bolster_{j + 1}": c for j, c in enumerate(commands[::2])})  # (w, wdot)
-    return Run(strategy, out, commands[0], system_ctl.servo.hits, margins, loop)
+    hits = system_ctl.servo.hits
+    return Run(strategy, out, commands[0], hits, margins, loop, measured=(np.array(exo), rows))

@@ -15,9 +15,12 @@ load taken at the car centre at the chunk's middle:
   +m·h·α on each lateral coordinate, −I·α on each roll, −I·V²κ' on each yaw (α the cant
   angle's acceleration −V²φ'', h the body's CG height); V²κ − gθ on the lateral ones is
   the kernel's own;
-- the tilt: K_w·φ_b + C_w·φ̇_b of the bolster inputs, φ_b the commands the tilt loop gave
-  on the follow model (`curving.run`), replayed: the controller sees the follow model's
-  sensors, not this one's (a one-pass coupling);
+- the tilt: K_w·φ_b + C_w·φ̇_b of the bolster inputs, φ_b the mean over the chunk of the
+  servo angles and rates; the tilt system (`curving.tilt_system`, the same controller and
+  servos) is stepped every ``dt`` on this model's floor, car roll, bogie sensor and
+  bolster loads, held from the chunk's start (at most CHUNK_S of extra lag in the nulling
+  loop), and on the signals that are not this car's (the car ahead's bogie sensor, the
+  speed, the preview) as the follow run gives them;
 - each wheelset's track: the kernel reads its offset from the car-centre arc κx²/2 in a
   table; it holds the exact offset of the track at the wheelset, ∫₀ˣ(x − u)κ(s_c + u)du
   − κx²/2 (the transitions' cubic term, 4 mm at 10 m on a 100 m clothoid to R = 400 m),
@@ -28,7 +31,8 @@ twist of the transitions (the wheel loads carry the static load and the suspensi
 moment only), each body's own frame (the bogies see the car centre's κ and θ).
 
 Records every CHUNK_S: the comfort channels of `curving.outputs_for` (floor specific
-force 1.1 m above rail, car roll and roll rate relative to the track plane) and the safety ones (`railride.multibody.analysis.curving.wheel_safety`).
+force 1.1 m above rail, car roll and roll rate relative to the track plane) and the safety
+ones (`railride.multibody.analysis.curving.wheel_safety`).
 """
 
 from __future__ import annotations
@@ -65,6 +69,21 @@ class ContactCar:
     yaw_load: np.ndarray  # (ndof,) per unit frame yaw acceleration
     floor_dz: float  # m, the floor point above the car body CG (negative: below)
     nadal: float  # Nadal's Y/Q limit at the flange's steepest angle and μ
+    torque_rows: tuple  # per bolster (Q, V (ndof,), W, Wd): its reaction (N·m)
+
+    def signal(self, name: str, x: np.ndarray, dx: np.ndarray, a_nc) -> np.ndarray:
+        """A plant signal of `curving.outputs_for` at states ``x`` and their rates ``dx``
+        (nstate,) or (n, nstate), the frame's non-compensated acceleration ``a_nc`` (m/s²):
+        "floor_ay" and "sensor_ay" (specific force along the body's y: relative
+        acceleration + a_nc + g·roll, the floor 1.1 m above rail), "car_roll" (rad, to the
+        track plane)."""
+        dyn = self.dynamics
+        n = dyn.ndof
+        if name == "car_roll":
+            return x[..., dyn.index("car_body.roll")]
+        body, dz = {"floor_ay": ("car_body", self.floor_dz), "sensor_ay": ("bogie_1", 0.0)}[name]
+        i_y, i_roll = dyn.index(f"{body}.y"), dyn.index(f"{body}.roll")
+        return dx[..., n + i_y] - dz * dx[..., n + i_roll] + a_nc + GRAVITY * x[..., i_roll]
 
 
 def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
@@ -122,6 +141,10 @@ def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
             roll_load[i] = -m
         elif axis == "yaw":
             yaw_load[i] = -m
+    torques = []
+    for b in bolsters:
+        Q, V, W, Wd = model.input_reaction_rows(model.inputs[b].name)
+        torques.append((Q[free], V[free], float(W[b]), float(Wd[b])))
     delta = float(np.max(guidance.angle_left))
     mu = guidance.friction
     return ContactCar(
@@ -132,6 +155,7 @@ def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
         yaw_load,
         floor_height - vehicle.parameters.car_cg_height(),
         (math.tan(delta) - mu) / (1.0 + mu * math.tan(delta)),
+        tuple(torques),
     )
 
 
@@ -147,21 +171,71 @@ class Records:
     limits: dict[str, float]
 
 
-def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, commands, dt):
-    """The car on contact from the line's ``s0`` (m) at ``v`` (m/s) for as long as the
-    bolster ``commands`` (n_bolsters, n_t) rad every ``dt`` s last; ``irregularity`` (a
-    `railride.track.irregularities` profile or None) gives the alignment.
+class _Sensors:
+    """The tilt system's measurements on the contact model at a record: the strategy's
+    plant signals (``curving.outputs_for``'s names) from the state and its rate, the others
+    (the car ahead, the speed, the preview) from the follow model's records ``exo``."""
+
+    def __init__(self, car: ContactCar, names: tuple[str, ...], exo: np.ndarray, rows: list):
+        self.car, self.names, self.exo, self.rows = car, names, exo, rows
+        self.values = np.zeros(len(names))
+        self.outside = np.array([r is None for r in rows], dtype=bool)
+        torque = [
+            j
+            for j, n in enumerate(names)
+            if n.startswith("bolster_torque_") and rows[j] is not None
+        ]
+        self.torque = np.array(torque, dtype=np.int64)  # the loads on this car's bolsters
+        self.bolster = np.array(
+            [int(names[j].rpartition("_")[2]) - 1 for j in torque], dtype=np.int64
+        )
+        self.W = np.array([car.torque_rows[b][2] for b in self.bolster])
+        self.Wd = np.array([car.torque_rows[b][3] for b in self.bolster])
+
+    def hold(self, x, dx, a_nc: float) -> None:
+        """Take this car's signals from a record (x, dx) and the frame's a_nc (m/s²): held
+        over the chunk."""
+        car, n = self.car, self.car.dynamics.ndof
+        self.base = np.zeros(len(self.names))
+        for j, name in enumerate(self.names):
+            if self.rows[j] is None:
+                continue
+            if name.startswith("bolster_torque_"):
+                Q, V, _, _ = car.torque_rows[int(name.rpartition("_")[2]) - 1]
+                self.base[j] = Q @ x[:n] + V @ x[n : 2 * n]
+            else:
+                self.base[j] = car.signal(name, x, dx, a_nc)
+
+    def read(self, i: int, angle, rate) -> np.ndarray:
+        """The measurements at step ``i`` with the bolsters' angles and rates (rad, rad/s)."""
+        v = self.values
+        v[:] = self.base
+        v[self.outside] = self.exo[self.outside, i]
+        v[self.torque] += self.W * angle[self.bolster] + self.Wd * rate[self.bolster]
+        return v
+
+
+def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, n_t: int, dt, tilt):
+    """The car on contact from the line's ``s0`` (m) at ``v`` (m/s) for ``n_t`` steps of
+    ``dt`` s; ``irregularity`` (a `railride.track.irregularities` profile or None) gives the
+    alignment; ``tilt`` is None (no bolsters) or (a fresh `TiltSystem`, its measurement
+    records ``exo`` (n_measured, n_t) and ``rows``, as ``curving`` builds them: None where
+    the signal is not this car's). The tilt system is stepped every ``dt`` on the last
+    record's measurements (held over a chunk of CHUNK_S), the chunk's bolster load from the
+    mean of its angles and rates.
 
     Returns
     -------
     Records
+        With the bolster commands (n_bolsters, n_t) rad as ``commands``.
     """
     dyn = car.dynamics
-    n_t = commands.shape[1]
-    sub = max(1, math.ceil(CHUNK_S / choose_step(dyn, v)))
-    n_rec = int((n_t - 1) * dt / CHUNK_S) + 1
-    t_rec = CHUNK_S * np.arange(n_rec)
-    mid = s0 + v * (t_rec + 0.5 * CHUNK_S)
+    m = max(1, round(CHUNK_S / dt))  # tilt steps per chunk
+    chunk = m * dt
+    sub = max(1, math.ceil(chunk / choose_step(dyn, v)))
+    n_rec = (n_t - 1) // m + 1
+    t_rec = chunk * np.arange(n_rec)
+    mid = s0 + v * (t_rec + 0.5 * chunk)
     state = line.evaluate(mid)
     *_, alpha, _, yaw_acc = frame_motion_along(
         v,
@@ -174,60 +248,63 @@ def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, com
         GRAVITY,
     )
     kappa, theta = state.curvature, line.cant_angle(mid)
-    t_cmd = dt * np.arange(n_t)
-    phi = np.array([np.interp(t_rec + 0.5 * CHUNK_S, t_cmd, c) for c in commands])
-    phi_rate = np.array([np.gradient(p, CHUNK_S) if n_rec > 1 else 0 * p for p in phi])
-    force = (
-        np.outer(alpha, car.roll_load)
-        + np.outer(yaw_acc, car.yaw_load)
-        + (car.tilt_k @ phi + car.tilt_c @ phi_rate).T
-    )
-    track = _TrackTable(dyn, line, irregularity, s0, s0 + v * t_rec[-1] + v * CHUNK_S, v)
+    at_record = np.r_[kappa[:1], kappa[:-1]], np.r_[theta[:1], theta[:-1]]  # the chunk before
+    frame = np.outer(alpha, car.roll_load) + np.outer(yaw_acc, car.yaw_load)
+    nb = car.tilt_k.shape[1]
+    commands = np.zeros((2 * nb, n_t))  # (angle, rate) per bolster, as TiltSystem.step
+    sensors = None if tilt is None else _Sensors(car, tilt[0].measurements, tilt[1], tilt[2])
+    track = _TrackTable(dyn, line, irregularity, s0, s0 + v * (t_rec[-1] + chunk), v)
     args = list(dyn.args(v, 0.0, 0.0, 0.0))
     geo = args[11]
-    x = np.zeros(dyn.nstate)
-    dx = np.empty(dyn.nstate)
+    x, dx = np.zeros(dyn.nstate), np.zeros(dyn.nstate)
     states, rates = np.empty((n_rec, dyn.nstate)), np.empty((n_rec, dyn.nstate))
     wheels = np.empty((n_rec, len(dyn.wheelsets), 4))
-    for k in range(n_rec):
+    for k in range(n_rec):  # chunk k: from record k to record k + 1
         geo[11], geo[12] = kappa[k], theta[k]
-        args[20] = force[k]
         args[13], geo[7], geo[8] = track.at(s0 + v * t_rec[k], kappa[k])
-        if k:
-            x = kernel.rk4(x, CHUNK_S / sub, sub, sub, *args)[-1]
-        kernel.derivative(CHUNK_S if k else 0.0, x, dx, *args)
-        states[k], rates[k], wheels[k] = x, dx, args[-1]
-    return _records(car, t_rec, states, rates, wheels, kappa, theta, v)
+        if k == 0:
+            kernel.derivative(0.0, x, dx, *args)
+            states[0], rates[0], wheels[0] = x, dx, args[-1]
+        steps = range(k * m, min((k + 1) * m, n_t))
+        if sensors is not None:
+            sensors.hold(x, dx, v * v * at_record[0][k] - GRAVITY * at_record[1][k])
+            for i in steps:
+                last = commands[:, i - 1] if i else commands[:, 0]
+                commands[:, i] = tilt[0].step(sensors.read(i, last[::2], last[1::2]), dt)
+        if k + 1 == n_rec:
+            break
+        held = commands[:, steps.start : steps.stop].mean(axis=1)
+        args[20] = frame[k] + car.tilt_k @ held[::2] + car.tilt_c @ held[1::2]
+        x = kernel.rk4(x, chunk / sub, sub, sub, *args)[-1]
+        kernel.derivative(chunk, x, dx, *args)
+        states[k + 1], rates[k + 1], wheels[k + 1] = x, dx, args[-1]
+    records = _records(car, t_rec, states, rates, wheels, *at_record, v)
+    return records, commands[::2]
 
 
-def replay(car: ContactCar, run, line, irregularity, s0: float, v: float, dt: float, progress):
-    """The follow model's ``run`` (a `curving.Run`) again on contact, with its bolster
-    commands: a `curving.Run` whose outputs are this model's (interpolated to the run's
-    ``dt`` grid), the follow model's floor as "floor_ay_follow", the records in
-    ``contact``."""
+def on_contact(car: ContactCar, run, tilt, line, irregularity, s0: float, v: float, dt: float):
+    """The follow model's ``run`` (a `curving.Run`) again on contact, its tilt loop closed
+    on this model (``tilt``: as `run_on_contact` takes it, None without bolsters): a
+    `curving.Run` whose outputs are this model's (interpolated to the run's ``dt`` grid),
+    the follow model's floor as "floor_ay_follow", the records in ``contact``."""
     from railride.scenario.curving import Run
 
-    progress(f"wheel-rail contact: {run.strategy}")
     n_t = run.command.size
-    commands = np.array(
-        [run.outputs[f"bolster_{j + 1}"] for j in range(car.tilt_k.shape[1])]
-    ).reshape(-1, n_t)
-    records = run_on_contact(car, line, irregularity, s0, v, commands, dt)
+    records, commands = run_on_contact(car, line, irregularity, s0, v, n_t, dt, tilt)
     t = dt * np.arange(n_t)
     outputs = {name: np.interp(t, records.t, y) for name, y in records.outputs.items()}
-    outputs.update({k: y for k, y in run.outputs.items() if k.startswith("bolster_")})
+    outputs.update({f"bolster_{j + 1}": c for j, c in enumerate(commands)})
     outputs["floor_ay_follow"] = run.outputs["floor_ay"]
-    return Run(run.strategy, outputs, run.command, run.hits, run.margins, run.loop, records)
+    command = commands[0] if commands.size else np.zeros(n_t)
+    hits = tilt[0].servo.hits if tilt is not None else {}
+    return Run(run.strategy, outputs, command, hits, run.margins, run.loop, records)
 
 
 def _records(car, t, states, rates, wheels, kappa, theta, v) -> Records:
     dyn = car.dynamics
     n = dyn.ndof
-    i_y, i_roll = dyn.index("car_body.y"), dyn.index("car_body.roll")
-    a_nc = v * v * kappa - GRAVITY * theta  # the kernel's
-    floor = (
-        rates[:, n + i_y] - car.floor_dz * rates[:, n + i_roll] + a_nc + GRAVITY * states[:, i_roll]
-    )
+    i_roll = dyn.index("car_body.roll")
+    floor = car.signal("floor_ay", states, rates, v * v * kappa - GRAVITY * theta)
     outputs = {
         "floor_ay": floor,
         "car_roll": states[:, i_roll],
