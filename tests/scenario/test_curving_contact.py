@@ -101,11 +101,10 @@ def test_the_rails_carry_the_non_compensated_acceleration(runs, vehicle):
 @pytest.mark.parametrize("vehicle", ["ttx", "ttx-nontilting"])
 def test_follow_and_wheel_rail_agree_on_the_floor_on_a_large_radius(runs, vehicle):
     """R = 2000 m: the floor's steady lateral acceleration of the two wheelset models within
-    0.02 m/s² (5 % of the track plane's 0.38; measured 0.006 tilting, … non-tilting): the
-    wheelsets' outward shift and contact-table roll move the car body a little."""
+    0.02 m/s² (5 % of the track plane's 0.38; measured 0.0006 tilting, 0.002 non-tilting):
+    the wheelsets' outward shift and contact-table roll move the car body a little."""
     follow = _steady(runs[(vehicle, "follow")], "floor_ay")
     contact = _steady(runs[(vehicle, "wheel-rail")], "floor_ay")
-    print(vehicle, follow, contact)
     assert abs(follow - contact) < 0.02
     assert abs(follow) > 0.1  # the curve is felt (tilting: 0.14 m/s² left of 0.38)
 

@@ -48,6 +48,12 @@ def _scenario(path: Path | None) -> tuple[CurvingScenario, Path | None]:
             f"{scenario.train.position}); precedence sensor on its own front bogie",
             err=True,
         )
+    if scenario.contact != "follow":
+        typer.echo(
+            "note: the simulator runs the wheelsets following the track (scenario has "
+            f'contact = "{scenario.contact}", which is for railride run)',
+            err=True,
+        )
     return scenario, Path(source).parent
 
 
