@@ -120,6 +120,9 @@ def test_results_reach_the_summary_the_netcdf_and_a_plot(runs, tmp_path):
         assert key in row
     assert row["prudhomme_kN"] == pytest.approx(10 + result.vehicle.parameters.axle_load() / 3e3)
     assert 0 < row["y_over_q_max"] < row["nadal_limit"]
+    by_wheel = row["y_over_q_max_by_wheel"]
+    assert len(by_wheel) == 8 and max(by_wheel.values()) == row["y_over_q_max"]
+    assert max(row["sum_y_max_by_axle_kN"].values()) == pytest.approx(row["sum_y_max_kN"])
     assert data["contact"] == "wheel-rail"
     ds = xr.open_dataset(tmp_path / "out" / "timeseries.nc", engine="scipy")
     assert {"y_over_q_1_left", "sum_y_4", "attack_1", "floor_ay_follow"} <= set(ds.data_vars)

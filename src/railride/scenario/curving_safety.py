@@ -2,8 +2,8 @@
 comfort ones (`railride.scenario.curving_report`): summary rows, table, NetCDF variables
 and safety.png.
 
-Per curve (car centre from BTC − 50 m to ETC + 50 m, the comfort window), over the four
-wheelsets: the largest Y/Q of any wheel (Y towards that rail's field side: a flange
+Per curve (car centre from BTC − 50 m to ETC + 50 m, the comfort window), per wheel or
+axle (``…_by_wheel``, ``…_by_axle``) and over the four wheelsets: the largest Y/Q of any wheel (Y towards that rail's field side: a flange
 pressing its rail gives Y > 0) against Nadal's limit (tan δ − μ)/(1 + μ tan δ) at the
 flange's steepest contact angle δ of the guidance table and the friction μ; the largest
 |ΣY| of an axle against Prud'homme's 10 kN + P/3 (P the static axle load); the largest
@@ -32,7 +32,20 @@ def curve_safety(result, run, curve) -> dict:
     sum_y = np.array([v for k, v in f.items() if k.startswith("sum_y_")])
     attack = np.array([v for k, v in f.items() if k.startswith("attack_")])
     lift = bool((unloading >= 1.0).any())
+
+    def largest(prefix: str, scale: float = 1.0) -> dict:
+        """Per wheel or axle ("1_left", "2", …): its largest value (NaN-free; None: lift)."""
+        out = {}
+        for k, v in f.items():
+            if k.startswith(prefix):
+                top = np.nanmax(np.abs(v) if prefix.startswith(("sum", "attack")) else v)
+                out[k[len(prefix) :]] = None if np.isnan(top) else float(top) * scale
+        return out
+
     return {
+        "y_over_q_max_by_wheel": largest("y_over_q_"),
+        "unloading_max_by_wheel": largest("unloading_"),
+        "sum_y_max_by_axle_kN": largest("sum_y_", 1e-3),
         "y_over_q_max": None if np.isnan(y_q).all() else float(np.nanmax(y_q)),
         "nadal_limit": c.limits["nadal"],
         "sum_y_max_kN": float(np.abs(sum_y).max()) / 1e3,
