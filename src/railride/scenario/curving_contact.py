@@ -216,18 +216,38 @@ class _Sensors:
 
 
 def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, n_t: int, dt, tilt):
-    """The car on contact from the line's ``s0`` (m) at ``v`` (m/s) for ``n_t`` steps of
-    ``dt`` s; ``irregularity`` (a `railride.track.irregularities` profile or None) gives the
-    alignment; ``tilt`` is None (no bolsters) or (a fresh `TiltSystem`, its measurement
-    records ``exo`` (n_measured, n_t) and ``rows``, as ``curving`` builds them: None where
-    the signal is not this car's). The tilt system is stepped every ``dt`` on the last
-    record's measurements (held over a chunk of CHUNK_S), the chunk's bolster load from the
-    mean of its angles and rates.
+    """The car on contact along the line at constant speed, its tilt loop closed.
+
+    The tilt system is stepped every ``dt`` on the last record's measurements (held over a
+    chunk of CHUNK_S), the chunk's bolster load from the mean of its angles and rates.
+
+    Parameters
+    ----------
+    car : ContactCar
+        The car on its wheelsets.
+    line : railride.track.linefile.Line
+        The line (curvature, cant).
+    irregularity : railride.track.irregularities profile or None
+        Its alignment moves the rails.
+    s0 : float
+        Start on the line (m), the car centre.
+    v : float
+        Speed (m/s).
+    n_t : int
+        Steps of ``dt`` (s) to run.
+    dt : float
+        The tilt system's step (s).
+    tilt : tuple or None
+        None without bolsters, else (a fresh `TiltSystem`, its measurement records
+        (n_measured, n_t), the rows: None where the signal is not this car's) as
+        ``curving`` builds them.
 
     Returns
     -------
-    Records
-        With the bolster commands (n_bolsters, n_t) rad as ``commands``.
+    records : Records
+        Every CHUNK_S from the start.
+    commands : ndarray, shape (n_bolsters, n_t)
+        The bolster angles (rad).
     """
     dyn = car.dynamics
     m = max(1, round(CHUNK_S / dt))  # tilt steps per chunk
@@ -283,10 +303,25 @@ def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, n_t
 
 
 def on_contact(car: ContactCar, run, tilt, line, irregularity, s0: float, v: float, dt: float):
-    """The follow model's ``run`` (a `curving.Run`) again on contact, its tilt loop closed
-    on this model (``tilt``: as `run_on_contact` takes it, None without bolsters): a
-    `curving.Run` whose outputs are this model's (interpolated to the run's ``dt`` grid),
-    the follow model's floor as "floor_ay_follow", the records in ``contact``."""
+    """The follow model's ``run`` again on contact, its tilt loop closed on this model.
+
+    Parameters
+    ----------
+    car : ContactCar
+        The car on its wheelsets.
+    run : railride.scenario.curving.Run
+        The strategy's run with the wheelsets following the track.
+    tilt : tuple or None
+        As `run_on_contact` takes it; None without bolsters.
+    line, irregularity, s0, v, dt
+        As `run_on_contact` takes them.
+
+    Returns
+    -------
+    railride.scenario.curving.Run
+        This model's outputs on the run's ``dt`` grid, the follow model's floor as
+        "floor_ay_follow", the records in ``contact``, the servo's limit counts.
+    """
     from railride.scenario.curving import Run
 
     n_t = run.command.size

@@ -22,7 +22,22 @@ MARGIN = 50.0  # m before BTC and after ETC, the comfort rows' window [R: this p
 
 
 def curve_safety(result, run, curve) -> dict:
-    """The safety columns of ``curve`` (a `railride.track` curve) for ``run`` on contact."""
+    """The safety columns of one curve (the module's docstring defines them).
+
+    Parameters
+    ----------
+    result : railride.scenario.curving.CurvingResult
+        The run's result (car positions and speed).
+    run : railride.scenario.curving.Run
+        A strategy's run on contact (``run.contact`` its records).
+    curve : railride.track curve
+        With ``btc`` and ``etc`` (m along the line).
+
+    Returns
+    -------
+    dict
+        Overall maxima, per wheel and per axle, the two limits and whether a wheel lifted.
+    """
     c = run.contact
     s = result.s_car[0] + result.speed * c.t
     window = (s >= curve.btc - MARGIN) & (s <= curve.etc + MARGIN)
@@ -57,7 +72,18 @@ def curve_safety(result, run, curve) -> dict:
 
 
 def table(data: dict) -> Table | None:
-    """The per-curve safety table of every run on contact, or None."""
+    """The per-curve safety table of every run on contact.
+
+    Parameters
+    ----------
+    data : dict
+        `curving_report.summary`'s.
+
+    Returns
+    -------
+    rich.table.Table or None
+        None when no run is on contact.
+    """
     runs = [r for r in data["runs"] if r["curves"] and "y_over_q_max" in r["curves"][0]]
     if not runs:
         return None
@@ -84,7 +110,20 @@ def table(data: dict) -> Table | None:
 
 
 def netcdf_variables(result, times: np.ndarray) -> dict[str, tuple]:
-    """The safety records of every run on contact at ``times`` (s), (strategy, time)."""
+    """The safety records of every run on contact, for timeseries.nc.
+
+    Parameters
+    ----------
+    result : railride.scenario.curving.CurvingResult
+        The run's result.
+    times : ndarray, shape (n,)
+        The file's times (s); the records are interpolated to them.
+
+    Returns
+    -------
+    dict
+        Name → (("strategy", "time"), values (n_runs, n), attributes); empty without contact.
+    """
     runs = [r for r in result.runs if r.contact is not None]
     if not runs:
         return {}
@@ -99,7 +138,15 @@ def netcdf_variables(result, times: np.ndarray) -> dict[str, tuple]:
 
 def plot(result, path: Path) -> None:
     """safety.png: along the line, the largest Y/Q of the wheels against Nadal's limit,
-    the largest |ΣY| of the axles against Prud'homme's, the largest ΔQ/Q0, per run."""
+    the largest |ΣY| of the axles against Prud'homme's, the largest ΔQ/Q0, per run.
+
+    Parameters
+    ----------
+    result : railride.scenario.curving.CurvingResult
+        With at least one run on contact.
+    path : Path
+        The PNG to write.
+    """
     from railride.scenario.plots import envelope, plt, style
 
     runs = [r for r in result.runs if r.contact is not None]

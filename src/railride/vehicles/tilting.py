@@ -136,8 +136,29 @@ class TiltingVehicle(Strict):
 def build(
     v: TiltingVehicle, name: str, source: str = "", on_contact: bool = False
 ) -> ModelDescription:
-    """Bodies and elements of the 9-DOF tilting (or non-tilting) car; ``on_contact``: with
-    the four wheelsets as bodies (needs the ``wheelset`` and ``contact`` sections)."""
+    """Bodies and elements of the 9-DOF tilting (or non-tilting) car.
+
+    Parameters
+    ----------
+    v : TiltingVehicle
+        The vehicle file's parameters.
+    name, source : str
+        The model's name and where it comes from.
+    on_contact : bool
+        With the four wheelsets as bodies (lateral, roll, yaw) joined to the bogies by the
+        primary elements, instead of the track inputs; needs ``wheelset`` and ``contact``.
+
+    Returns
+    -------
+    ModelDescription
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> p = load("ttx").parameters
+    >>> len(build(p, "ttx").bodies), len(build(p, "ttx", on_contact=True).bodies)
+    (3, 7)
+    """
     g = v.geometry
     car = Body(
         "car_body",

@@ -80,10 +80,36 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
 
 
 def wheel_safety(dynamics: Dynamics, x: np.ndarray, forces: np.ndarray, kappa: float) -> dict:
-    """The safety quantities of every wheel at state ``x`` (``Dynamics.wheel_forces`` gives
-    ``forces``, (nw, 4)) in a curve of ``kappa`` (1/m, the track-following frame at the car
-    centre): "y" and "q" (nw, 2) N, "sum_y" (nw,) N, "angle_of_attack" (nw,) rad, "q0" and
-    "prudhomme" N (the module's docstring defines them)."""
+    """The safety quantities of every wheel at one state (the module's docstring defines them).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The vehicle.
+    x : ndarray, shape (nstate,)
+        Its state in the frame that follows the track at the car centre.
+    forces : ndarray, shape (nw, 4)
+        ``Dynamics.wheel_forces`` at ``x``: lateral forces of the rails on the left and
+        right wheels (N, +y) and the wheel loads Q (N).
+    kappa : float
+        The frame's curvature (1/m, > 0 to the left).
+
+    Returns
+    -------
+    dict
+        "y", "q" (nw, 2) N, columns (left, right); "sum_y" (nw,) N; "angle_of_attack" (nw,)
+        rad; "q0" (static wheel load) and "prudhomme" (10 kN + P/3) N.
+
+    Examples
+    --------
+    >>> from railride.multibody.vehicle.full import load
+    >>> d = load("manchester-v1")
+    >>> import numpy as np
+    >>> x = np.zeros(d.nstate)
+    >>> out = wheel_safety(d, x, d.wheel_forces(x, 30.0), 0.0)
+    >>> bool(np.allclose(out["q"], out["q0"]))
+    True
+    """
     left, right, QL, QR = forces.T
     g = dynamics.guidance
     transfer = g.r0 * (left + right) / (2 * g.e0)

@@ -19,8 +19,26 @@ def shipped() -> list[str]:
 
 
 def contact_guidance(c: Contact, wheel_load: float) -> Guidance:
-    """The guidance tables of a vehicle file's ``[contact]`` section under the static
-    ``wheel_load`` (N)."""
+    """The guidance tables of a vehicle file's ``[contact]`` section.
+
+    Parameters
+    ----------
+    c : Contact
+        Profiles, gauge, wheel radius, friction, elastic constants, table range.
+    wheel_load : float
+        Static load of one wheel (N), for the Hertz ellipses and creep coefficients.
+
+    Returns
+    -------
+    Guidance
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> g = contact_guidance(load("ttx").parameters.contact, 70e3)
+    >>> round(g.r0, 2), g.friction
+    (0.43, 0.3)
+    """
     return from_profiles(
         c.wheel,
         c.rail,
