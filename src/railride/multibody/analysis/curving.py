@@ -112,24 +112,20 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
         last = out[-int(round(WINDOW / (dt * every))) - 1 :, ys]
         steady = bool(np.abs(last - x[ys]).max() < STEADY)
     slowest, dof = _slowest(dynamics, x, speed, kappa, theta)
-    y, q, sum_y = wheel_quantities(dynamics, dynamics.wheel_forces(x, speed, kappa, theta))
-    lead = dynamics.lead_x
-    xw = lead - dynamics.wx
-    yaw = np.array([x[dynamics.index(f"{w}.yaw")] for w in dynamics.wheelsets])
-    axle = float(dynamics.load[0])
+    safety = wheel_safety(dynamics, x, dynamics.wheel_forces(x, speed, kappa, theta), kappa)
     return Curving(
         radius=radius,
         cant=theta,
         speed=speed,
-        y=y,
-        q=q,
-        q0=0.5 * axle,
-        sum_y=sum_y,
-        prudhomme=10e3 + axle / 3.0,
-        angle_of_attack=yaw - kappa * xw,
-        lateral=x[ys] - 0.5 * kappa * xw**2,
+        y=safety["y"],
+        q=safety["q"],
+        q0=safety["q0"],
+        sum_y=safety["sum_y"],
+        prudhomme=safety["prudhomme"],
+        angle_of_attack=safety["angle_of_attack"],
+        lateral=x[ys] - 0.5 * kappa * (dynamics.lead_x - dynamics.wx) ** 2,
         steady=steady,
-        total_lateral=float(np.sum(sum_y)),
+        total_lateral=float(np.sum(safety["sum_y"])),
         non_compensated=speed**2 * kappa - G * theta,
         settled_after=elapsed,
         slowest=slowest,
@@ -160,3 +156,47 @@ def _slowest(dynamics: Dynamics, x, speed: float, kappa: float, theta: float):
     lam = complex(values[k])
     mode = np.abs(vectors[: dynamics.ndof, k])
     return lam, dynamics.dofs[int(np.argmax(mode))]
+
+
+def wheel_safety(dynamics: Dynamics, x: np.ndarray, forces: np.ndarray, kappa: float) -> dict:
+    """The safety quantities of every wheel at one state (the module's docstring defines them).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The vehicle.
+    x : ndarray, shape (nstate,)
+        Its state in the frame that follows the track at the car centre.
+    forces : ndarray, shape (nw, 4)
+        ``Dynamics.wheel_forces`` at ``x``: lateral forces of the rails on the left and
+        right wheels (N, +y) and the wheel loads Q (N).
+    kappa : float
+        The frame's curvature (1/m, > 0 to the left).
+
+    Returns
+    -------
+    dict
+        "y", "q" (nw, 2) N, columns (left, right); "sum_y" (nw,) N; "angle_of_attack" (nw,)
+        rad; "q0" (static wheel load) and "prudhomme" (10 kN + P/3) N.
+
+    Examples
+    --------
+    >>> from railride.multibody.vehicle.full import load
+    >>> d = load("manchester-v1")
+    >>> import numpy as np
+    >>> x = np.zeros(d.nstate)
+    >>> out = wheel_safety(d, x, d.wheel_forces(x, 30.0), 0.0)
+    >>> bool(np.allclose(out["q"], out["q0"]))
+    True
+    """
+    y, q, sum_y = wheel_quantities(dynamics, forces)
+    yaw = np.array([x[dynamics.index(f"{w}.yaw")] for w in dynamics.wheelsets])
+    axle = float(dynamics.load[0])
+    return {
+        "y": y,
+        "q": q,
+        "q0": 0.5 * axle,
+        "sum_y": sum_y,
+        "prudhomme": 10e3 + axle / 3.0,
+        "angle_of_attack": yaw - kappa * (dynamics.lead_x - dynamics.wx),
+    }

@@ -29,7 +29,9 @@ Arguments (all arrays, SI):
   while k|δ̇|·dt ≪ F/m; a coarser step is still stable (the growth never turns negative: s
   passes F by at most k|δ̇|dt and stops there, and the force is clipped at ±F);
 - ``lateral_mass`` (n): the mass on each lateral coordinate (0 elsewhere), loaded by the
-  curve's non-compensated acceleration V²κ − gθ; ``wheel`` (nw, 4) an output (below).
+  curve's non-compensated acceleration V²κ − gθ; ``force`` (n) a generalised force held
+  constant over the call (N, N·m: zeros, or e.g. a tilt actuator's load); ``wheel`` (nw, 4)
+  an output (below).
 
 In a curve the coordinates are taken in the frame that follows the track at the car centre
 (steady curving: the frame's rotation Vκ enters the creepages, the arc's offset κx²/2 and
@@ -130,6 +132,7 @@ def derivative(
     Df,
     fr,
     lateral_mass,
+    force,
     wheel,
 ):
     """dx/dt of the full vehicle at time t (s) into ``dx``; each wheelset's lateral forces of
@@ -142,7 +145,7 @@ def derivative(
     kappa, cant, lead = geo[11], geo[12], geo[13]
     V = V0 + acc * t
     s_lead = V0 * t + 0.5 * acc * t * t
-    f = -(K @ q) - (C @ v)
+    f = force - (K @ q) - (C @ v)
     if kappa != 0.0 or cant != 0.0:  # the curve's non-compensated acceleration, inertial
         for j in range(n):
             f[j] -= lateral_mass[j] * (V * V * kappa - G * cant)

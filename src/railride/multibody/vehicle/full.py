@@ -11,14 +11,57 @@ import numpy as np
 from railride.errors import InputError
 from railride.model.description import SIDES
 from railride.multibody.dynamics.system import Dynamics, build
-from railride.multibody.guidance.tables import from_profiles
-from railride.multibody.vehicle.layout import FullVehicle, axle_load, bogie_x, secondary_load
+from railride.multibody.guidance.tables import Guidance, from_profiles
+from railride.multibody.vehicle.layout import (
+    Contact,
+    FullVehicle,
+    axle_load,
+    bogie_x,
+    secondary_load,
+)
 
 
 def shipped() -> list[str]:
     """Names of the full vehicles that ship with the package."""
     folder = resources.files("railride.multibody").joinpath("vehicles")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def contact_guidance(c: Contact, wheel_load: float) -> Guidance:
+    """The guidance tables of a vehicle file's ``[contact]`` section.
+
+    Parameters
+    ----------
+    c : Contact
+        Profiles, gauge, wheel radius, friction, elastic constants, table range.
+    wheel_load : float
+        Static load of one wheel (N), for the Hertz ellipses and creep coefficients.
+
+    Returns
+    -------
+    Guidance
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> g = contact_guidance(load("ttx").parameters.contact, 70e3)
+    >>> round(g.r0, 2), g.friction
+    (0.43, 0.3)
+    """
+    return from_profiles(
+        c.wheel,
+        c.rail,
+        inclination=c.inclination,
+        gauge=c.gauge,
+        flange_back=c.flange_back,
+        r0=c.wheel_radius,
+        y_max=c.y_max,
+        wheel_load=wheel_load,
+        shear_modulus=c.shear_modulus,
+        poisson=c.poisson,
+        friction=c.friction,
+        spin=c.spin,
+    )
 
 
 def path_of(name_or_path: str) -> Path:
@@ -55,20 +98,7 @@ def load(name_or_path: str) -> Dynamics:
             key="layout",
         )
     c = p.contact
-    guidance = from_profiles(
-        c.wheel,
-        c.rail,
-        inclination=c.inclination,
-        gauge=c.gauge,
-        flange_back=c.flange_back,
-        r0=c.wheel_radius,
-        y_max=c.y_max,
-        wheel_load=axle_load(p) / 2,
-        shear_modulus=c.shear_modulus,
-        poisson=c.poisson,
-        friction=c.friction,
-        spin=c.spin,
-    )
+    guidance = contact_guidance(c, axle_load(p) / 2)
     b, d = p.bump_stop, p.lateral_damper
     bogies = tuple(enumerate(bogie_x(p), 1))
     return build(

@@ -1,0 +1,406 @@
+"""The tilting car on wheel–rail contact (``contact = "wheel-rail"`` in a curving scenario).
+
+The car body, bogies and tilting bolsters are those of `railride.vehicles.tilting`; the
+four wheelsets become bodies with lateral and yaw freedom, their roll tied to their lateral
+position by rigid contact, guided by the contact package's tables (profiles, Hertz, Kalker
+creep saturated at μN) — the full vehicle's compiled right-hand side and RK4
+(`railride.multibody.dynamics`), not a second implementation.
+
+The kernel works in the frame that follows the track at the car centre with a constant
+curvature κ and cant angle θ (docs/multibody.md). Along the line the run advances in
+chunks of CHUNK_S, each with κ, θ, the frame's roll and yaw accelerations and the tilt
+load taken at the car centre at the chunk's middle:
+
+- the frame loads, as the follow model's (`railride.scenario.curving.track_inputs`):
+  +m·h·α on each lateral coordinate, −I·α on each roll, −I·V²κ' on each yaw (α the cant
+  angle's acceleration −V²φ'', h the body's CG height); V²κ − gθ on the lateral ones is
+  the kernel's own;
+- the tilt: K_w·φ_b + C_w·φ̇_b of the bolster inputs, φ_b the mean over the chunk of the
+  servo angles and rates; the tilt system (`curving.tilt_system`, the same controller and
+  servos) is stepped every ``dt`` on this model's floor, car roll, bogie sensor and
+  bolster loads, held from the chunk's start (at most CHUNK_S of extra lag in the nulling
+  loop), and on the signals that are not this car's (the car ahead's bogie sensor, the
+  speed, the preview) as the follow run gives them;
+- each wheelset's track: the kernel reads its offset from the car-centre arc κx²/2 in a
+  table; it holds the exact offset of the track at the wheelset, ∫₀ˣ(x − u)κ(s_c + u)du
+  − κx²/2 (the transitions' cubic term, 4 mm at 10 m on a 100 m clothoid to R = 400 m),
+  plus the alignment irregularity, with their slopes along the line.
+
+Not in this model (in the follow one): the vertical and cross-level irregularities, the
+twist of the transitions (the wheel loads carry the static load and the suspension's roll
+moment only), each body's own frame (the bogies see the car centre's κ and θ).
+
+Records every CHUNK_S: the comfort channels of `curving.outputs_for` (floor specific
+force 1.1 m above rail, car roll and roll rate relative to the track plane) and the safety
+ones (`railride.multibody.analysis.curving.wheel_safety`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from railride.errors import InputError
+from railride.model.assembly import GRAVITY, assemble
+from railride.multibody.analysis.curving import wheel_safety
+from railride.multibody.dynamics import kernel
+from railride.multibody.dynamics.step import choose_step
+from railride.multibody.dynamics.system import Dynamics, build
+from railride.multibody.vehicle.full import contact_guidance
+from railride.track.frame import frame_motion_along
+from railride.vehicles import tilting
+
+CHUNK_S = 0.01  # s: records and piecewise-constant curve, tilt and frame loads (100 Hz)
+QUADRATURE = 9  # Simpson nodes of the track's offset integral over the wheelset's distance
+GRID_M = 0.05  # m: curvature and alignment tabulated along the line, linear between
+WHEELSETS = tuple(f"wheelset_{n}" for n in range(1, 5))
+
+
+@dataclass(frozen=True)
+class ContactCar:
+    """The car on contact: its dynamics and the loads the kernel takes as a force."""
+
+    dynamics: Dynamics
+    tilt_k: np.ndarray  # (ndof, n_bolsters) N/rad, N·m/rad: K_w of the bolster inputs
+    tilt_c: np.ndarray  # (ndof, n_bolsters) N·s/rad: C_w
+    roll_load: np.ndarray  # (ndof,) generalised force per unit frame roll acceleration
+    yaw_load: np.ndarray  # (ndof,) per unit frame yaw acceleration
+    floor_dz: float  # m, the floor point above the car body CG (negative: below)
+    nadal: float  # Nadal's Y/Q limit at the flange's steepest angle and μ
+    torque_rows: tuple  # per bolster (Q, V (ndof,), W, Wd): its reaction (N·m)
+
+    def signal(self, name: str, x: np.ndarray, dx: np.ndarray, a_nc) -> np.ndarray:
+        """A plant signal of `curving.outputs_for` at states ``x`` and their rates ``dx``
+        (nstate,) or (n, nstate), the frame's non-compensated acceleration ``a_nc`` (m/s²):
+        "floor_ay" and "sensor_ay" (specific force along the body's y: relative
+        acceleration + a_nc + g·roll, the floor 1.1 m above rail), "car_roll" (rad, to the
+        track plane)."""
+        dyn = self.dynamics
+        n = dyn.ndof
+        if name == "car_roll":
+            return x[..., dyn.index("car_body.roll")]
+        body, dz = {"floor_ay": ("car_body", self.floor_dz), "sensor_ay": ("bogie_1", 0.0)}[name]
+        i_y, i_roll = dyn.index(f"{body}.y"), dyn.index(f"{body}.roll")
+        return dx[..., n + i_y] - dz * dx[..., n + i_roll] + a_nc + GRAVITY * x[..., i_roll]
+
+
+def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
+    """The tilting ``vehicle`` (a `railride.vehicles` record) on its wheelsets and contact.
+
+    Parameters
+    ----------
+    vehicle : railride.vehicles.Vehicle
+        Layout "tilting-lateral" with ``[wheelset]`` and ``[contact]`` sections.
+    source : str
+        The scenario file, named by the error.
+    floor_height : float
+        Height of the floor point above rail (m).
+
+    Returns
+    -------
+    ContactCar
+
+    Raises
+    ------
+    InputError
+        The vehicle lacks a ``[wheelset]`` or ``[contact]`` section (key ``contact``).
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> car = contact_car(load("ttx"), "s.toml", 1.1)
+    >>> car.dynamics.wheelsets[0], round(car.nadal, 2)
+    ('wheelset_1', 1.35)
+    """
+    p = vehicle.parameters
+    missing = [name for name in ("wheelset", "contact") if getattr(p, name, None) is None]
+    if missing:
+        raise InputError(
+            f'contact = "wheel-rail" needs a vehicle with wheel and rail profiles; '
+            f"{vehicle.path} has no [{'] or ['.join(missing)}] section",
+            source=source,
+            key="contact",
+        )
+    description = tilting.build(p, vehicle.description.name, on_contact=True)
+    guidance = contact_guidance(p.contact, p.axle_load() / 2)
+    dynamics = build(
+        description, guidance, WHEELSETS, p.axle_load(), wall=p.contact.rail_lateral_stiffness
+    )
+    model = assemble(description)
+    free = [model.dof_index(d) for d in dynamics.dofs]
+    bolsters = [i for i, c in enumerate(model.inputs) if c.name.startswith("bolster_")]
+    roll_load, yaw_load = np.zeros(len(free)), np.zeros(len(free))
+    for i, dof in enumerate(dynamics.dofs):
+        body, _, axis = dof.partition(".")
+        m = model.M[free[i], free[i]]
+        if axis == "y":
+            roll_load[i] = m * description.body(body).cg[2]
+        elif axis == "roll":
+            roll_load[i] = -m
+        elif axis == "yaw":
+            yaw_load[i] = -m
+    torques = []
+    for b in bolsters:
+        Q, V, W, Wd = model.input_reaction_rows(model.inputs[b].name)
+        torques.append((Q[free], V[free], float(W[b]), float(Wd[b])))
+    delta = float(np.max(guidance.angle_left))
+    mu = guidance.friction
+    return ContactCar(
+        dynamics,
+        model.K_w[np.ix_(free, bolsters)],
+        model.C_w[np.ix_(free, bolsters)],
+        roll_load,
+        yaw_load,
+        floor_height - vehicle.parameters.car_cg_height(),
+        (math.tan(delta) - mu) / (1.0 + mu * math.tan(delta)),
+        tuple(torques),
+    )
+
+
+@dataclass(frozen=True)
+class Records:
+    """A run on contact: times (s) from the section's start every CHUNK_S, the comfort
+    channels by name (``curving.outputs_for``'s), the safety quantities by name (per
+    wheelset and wheel, `wheel_safety`) and the limits."""
+
+    t: np.ndarray
+    outputs: dict[str, np.ndarray]
+    safety: dict[str, np.ndarray]
+    limits: dict[str, float]
+
+
+class _Sensors:
+    """The tilt system's measurements on the contact model at a record: the strategy's
+    plant signals (``curving.outputs_for``'s names) from the state and its rate, the others
+    (the car ahead, the speed, the preview) from the follow model's records ``exo``."""
+
+    def __init__(self, car: ContactCar, names: tuple[str, ...], exo: np.ndarray, rows: list):
+        self.car, self.names, self.exo, self.rows = car, names, exo, rows
+        self.values = np.zeros(len(names))
+        self.outside = np.array([r is None for r in rows], dtype=bool)
+        torque = [
+            j
+            for j, n in enumerate(names)
+            if n.startswith("bolster_torque_") and rows[j] is not None
+        ]
+        self.torque = np.array(torque, dtype=np.int64)  # the loads on this car's bolsters
+        self.bolster = np.array(
+            [int(names[j].rpartition("_")[2]) - 1 for j in torque], dtype=np.int64
+        )
+        self.W = np.array([car.torque_rows[b][2] for b in self.bolster])
+        self.Wd = np.array([car.torque_rows[b][3] for b in self.bolster])
+
+    def hold(self, x, dx, a_nc: float) -> None:
+        """Take this car's signals from a record (x, dx) and the frame's a_nc (m/s²): held
+        over the chunk."""
+        car, n = self.car, self.car.dynamics.ndof
+        self.base = np.zeros(len(self.names))
+        for j, name in enumerate(self.names):
+            if self.rows[j] is None:
+                continue
+            if name.startswith("bolster_torque_"):
+                Q, V, _, _ = car.torque_rows[int(name.rpartition("_")[2]) - 1]
+                self.base[j] = Q @ x[:n] + V @ x[n : 2 * n]
+            else:
+                self.base[j] = car.signal(name, x, dx, a_nc)
+
+    def read(self, i: int, angle, rate) -> np.ndarray:
+        """The measurements at step ``i`` with the bolsters' angles and rates (rad, rad/s)."""
+        v = self.values
+        v[:] = self.base
+        v[self.outside] = self.exo[self.outside, i]
+        v[self.torque] += self.W * angle[self.bolster] + self.Wd * rate[self.bolster]
+        return v
+
+
+def run_on_contact(car: ContactCar, line, irregularity, s0: float, v: float, n_t: int, dt, tilt):
+    """The car on contact along the line at constant speed, its tilt loop closed.
+
+    The tilt system is stepped every ``dt`` on the last record's measurements (held over a
+    chunk of CHUNK_S), the chunk's bolster load from the mean of its angles and rates.
+
+    Parameters
+    ----------
+    car : ContactCar
+        The car on its wheelsets.
+    line : railride.track.linefile.Line
+        The line (curvature, cant).
+    irregularity : railride.track.irregularities profile or None
+        Its alignment moves the rails.
+    s0 : float
+        Start on the line (m), the car centre.
+    v : float
+        Speed (m/s).
+    n_t : int
+        Steps of ``dt`` (s) to run.
+    dt : float
+        The tilt system's step (s).
+    tilt : tuple or None
+        None without bolsters, else (a fresh `TiltSystem`, its measurement records
+        (n_measured, n_t), the rows: None where the signal is not this car's) as
+        ``curving`` builds them.
+
+    Returns
+    -------
+    records : Records
+        Every CHUNK_S from the start.
+    commands : ndarray, shape (n_bolsters, n_t)
+        The bolster angles (rad).
+    """
+    dyn = car.dynamics
+    m = max(1, round(CHUNK_S / dt))  # tilt steps per chunk
+    chunk = m * dt
+    sub = max(1, math.ceil(chunk / choose_step(dyn, v)))
+    n_rec = (n_t - 1) // m + 1
+    t_rec = chunk * np.arange(n_rec)
+    mid = s0 + v * (t_rec + 0.5 * chunk)
+    state = line.evaluate(mid)
+    *_, alpha, _, yaw_acc = frame_motion_along(
+        v,
+        state.curvature,
+        state.curvature_rate,
+        state.cant,
+        state.cant_rate,
+        state.cant_rate2,
+        line.rail_spacing,
+        GRAVITY,
+    )
+    kappa, theta = state.curvature, line.cant_angle(mid)
+    at_record = np.r_[kappa[:1], kappa[:-1]], np.r_[theta[:1], theta[:-1]]  # the chunk before
+    frame = np.outer(alpha, car.roll_load) + np.outer(yaw_acc, car.yaw_load)
+    nb = car.tilt_k.shape[1]
+    commands = np.zeros((2 * nb, n_t))  # (angle, rate) per bolster, as TiltSystem.step
+    sensors = None if tilt is None else _Sensors(car, tilt[0].measurements, tilt[1], tilt[2])
+    track = _TrackTable(dyn, line, irregularity, s0, s0 + v * (t_rec[-1] + chunk), v)
+    args = list(dyn.args(v, 0.0, 0.0, 0.0))
+    geo = args[11]
+    x, dx = np.zeros(dyn.nstate), np.zeros(dyn.nstate)
+    states, rates = np.empty((n_rec, dyn.nstate)), np.empty((n_rec, dyn.nstate))
+    wheels = np.empty((n_rec, len(dyn.wheelsets), 4))
+    for k in range(n_rec):  # chunk k: from record k to record k + 1
+        geo[11], geo[12] = kappa[k], theta[k]
+        args[13], geo[7], geo[8] = track.at(s0 + v * t_rec[k], kappa[k])
+        if k == 0:
+            kernel.derivative(0.0, x, dx, *args)
+            states[0], rates[0], wheels[0] = x, dx, args[-1]
+        steps = range(k * m, min((k + 1) * m, n_t))
+        if sensors is not None:
+            sensors.hold(x, dx, v * v * at_record[0][k] - GRAVITY * at_record[1][k])
+            for i in steps:
+                last = commands[:, i - 1] if i else commands[:, 0]
+                commands[:, i] = tilt[0].step(sensors.read(i, last[::2], last[1::2]), dt)
+        if k + 1 == n_rec:
+            break
+        held = commands[:, steps.start : steps.stop].mean(axis=1)
+        args[-2] = frame[k] + car.tilt_k @ held[::2] + car.tilt_c @ held[1::2]  # `force`
+        x = kernel.rk4(x, chunk / sub, sub, sub, *args)[-1]
+        kernel.derivative(chunk, x, dx, *args)
+        states[k + 1], rates[k + 1], wheels[k + 1] = x, dx, args[-1]
+    records = _records(car, t_rec, states, rates, wheels, *at_record, v)
+    return records, commands[::2]
+
+
+def on_contact(car: ContactCar, run, tilt, line, irregularity, s0: float, v: float, dt: float):
+    """The follow model's ``run`` again on contact, its tilt loop closed on this model.
+
+    Parameters
+    ----------
+    car : ContactCar
+        The car on its wheelsets.
+    run : railride.scenario.curving.Run
+        The strategy's run with the wheelsets following the track.
+    tilt : tuple or None
+        As `run_on_contact` takes it; None without bolsters.
+    line, irregularity, s0, v, dt
+        As `run_on_contact` takes them.
+
+    Returns
+    -------
+    railride.scenario.curving.Run
+        This model's outputs on the run's ``dt`` grid, the follow model's floor as
+        "floor_ay_follow", the records in ``contact``, the servo's limit counts.
+    """
+    from railride.scenario.curving import Run
+
+    n_t = run.command.size
+    records, commands = run_on_contact(car, line, irregularity, s0, v, n_t, dt, tilt)
+    t = dt * np.arange(n_t)
+    outputs = {name: np.interp(t, records.t, y) for name, y in records.outputs.items()}
+    outputs.update({f"bolster_{j + 1}": c for j, c in enumerate(commands)})
+    outputs["floor_ay_follow"] = run.outputs["floor_ay"]
+    command = commands[0] if commands.size else np.zeros(n_t)
+    hits = tilt[0].servo.hits if tilt is not None else {}
+    return Run(run.strategy, outputs, command, hits, run.margins, run.loop, records)
+
+
+def _records(car, t, states, rates, wheels, kappa, theta, v) -> Records:
+    dyn = car.dynamics
+    n = dyn.ndof
+    i_roll = dyn.index("car_body.roll")
+    floor = car.signal("floor_ay", states, rates, v * v * kappa - GRAVITY * theta)
+    outputs = {
+        "floor_ay": floor,
+        "car_roll": states[:, i_roll],
+        "car_roll_rate": states[:, n + i_roll],
+    }
+    safety: dict[str, list] = {}
+    for k in range(t.size):
+        q = wheel_safety(dyn, states[k], wheels[k], kappa[k])
+        for w in range(len(dyn.wheelsets)):
+            for j, side in enumerate(("left", "right")):
+                load = q["q"][w, j]  # N; none: the wheel lifts, Y/Q undefined (NaN)
+                safety.setdefault(f"y_over_q_{w + 1}_{side}", []).append(
+                    q["y"][w, j] / load if load > 0 else np.nan
+                )
+                safety.setdefault(f"unloading_{w + 1}_{side}", []).append(
+                    (q["q0"] - q["q"][w, j]) / q["q0"]
+                )
+            safety.setdefault(f"sum_y_{w + 1}", []).append(q["sum_y"][w])
+            safety.setdefault(f"attack_{w + 1}", []).append(q["angle_of_attack"][w])
+    limits = {"nadal": car.nadal, "prudhomme_N": 10e3 + float(dyn.load[0]) / 3.0}
+    return Records(t, outputs, {k: np.array(v_) for k, v_ in safety.items()}, limits)
+
+
+class _TrackTable:
+    """Each wheelset's track offset from the kernel's car-centre arc, chunk by chunk: the
+    table the kernel reads at s_lead − wx (s_lead = V·t from the chunk's start)."""
+
+    def __init__(self, dyn: Dynamics, line, irregularity, s_from, s_to, v):
+        self.x = dyn.lead_x - dyn.wx  # m, each wheelset ahead of the car centre
+        reach = float(np.abs(self.x).max()) + 1.0
+        self.grid = np.arange(s_from - reach, s_to + reach + GRID_M, GRID_M)
+        state = line.evaluate(self.grid)
+        self.kappa, self.kappa_rate = state.curvature, state.curvature_rate
+        if irregularity is None:
+            self.align = self.align_slope = np.zeros_like(self.grid)
+        else:
+            self.align, self.align_slope = irregularity.component_and_slope("alignment", self.grid)
+        self.lead, self.wx = dyn.lead_x, dyn.wx
+        self.ds = 0.5 * v * CHUNK_S
+        self.start = -float(self.wx.max()) - self.ds
+        count = int(np.ceil((v * CHUNK_S + self.ds - self.start) / self.ds)) + 1
+        self.nodes = self.start + self.ds * np.arange(count)
+        near = np.abs(self.nodes[None, :] + self.wx[:, None] - 0.5 * v * CHUNK_S)
+        self.owner = np.argmin(near, axis=0)  # the wheelset reading each node
+        self.used = near[self.owner, np.arange(count)] <= 0.5 * v * CHUNK_S + 1.5 * self.ds
+        self.tau = np.linspace(0.0, 1.0, QUADRATURE)
+        w = np.ones(QUADRATURE)
+        w[1:-1:2], w[2:-1:2] = 4.0, 2.0
+        self.weights = w * (1.0 - self.tau) / (3.0 * (QUADRATURE - 1))
+
+    def at(self, s_car: float, kappa: float) -> tuple[np.ndarray, float, float]:
+        """(table (2, n), s0, ds) of the chunk starting with the car centre at ``s_car``."""
+        x = self.x[self.owner[self.used]]
+        s_abs = s_car + self.lead + self.nodes[self.used]
+        s_c = s_abs - x
+        u = s_c[:, None] + x[:, None] * self.tau[None, :]
+        k = np.interp(u, self.grid, self.kappa)
+        k1 = np.interp(u, self.grid, self.kappa_rate)
+        table = np.zeros((2, self.nodes.size))
+        table[0, self.used] = x * x * (k @ self.weights - 0.5 * kappa)
+        table[0, self.used] += np.interp(s_abs, self.grid, self.align)
+        table[1, self.used] = x * x * (k1 @ self.weights)
+        table[1, self.used] += np.interp(s_abs, self.grid, self.align_slope)
+        return table, self.start, self.ds
