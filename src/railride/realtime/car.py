@@ -89,7 +89,26 @@ class RealtimeCar:
     instant just left, as are ``frame`` (rows a_t (m/s²), ω (rad/s), yaw rate (rad/s) of
     the track frame per body) and ``track_row`` (the track table at the car centre);
     ``s``, ``v``, ``a``, ``t`` are the new instant's. ``vertical``: the `VerticalCar`
-    stepped alongside when the vehicle file names one (``vertical``), else None."""
+    stepped alongside when the vehicle file names one (``vertical``), else None.
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        Vehicle (of layout 'tilting-lateral'), line, irregularities, start and end posts,
+        speed.
+    base : Path or None
+        Folder the scenario's paths are relative to.
+    dt : float
+        The fixed step (s).
+    start_speed : float, optional
+        Speed at the start (m/s); default the scenario's, else the line's there.
+
+    Raises
+    ------
+    InputError
+        A vehicle that does not tilt laterally, a ``vertical`` file of the wrong layout,
+        or a vehicle, line or irregularity the loaders refuse.
+    """
 
     def __init__(
         self,
@@ -333,11 +352,20 @@ class RealtimeCar:
 
     @target.setter
     def target(self, value: float) -> None:
+        """Set the speed the loop follows (m/s)."""
         self.state[TARGET] = value
 
     # ---- stepping ----------------------------------------------------------------
     def reset(self, s: float, v: float) -> None:
-        """At ``s`` (m) and speed ``v`` (m/s), at rest in the track frame, bolsters level."""
+        """Put the car at rest in the track frame, bolsters level.
+
+        Parameters
+        ----------
+        s : float
+            Car centre position (m).
+        v : float
+            Speed (m/s; negative taken as 0), also the speed target.
+        """
         self.state[:] = (s, max(v, 0.0), 0.0, 0.0, max(v, 0.0), 0.0)
         self._integral[:] = 0.0
         self.servo[:] = 0.0
@@ -354,9 +382,18 @@ class RealtimeCar:
     def step(
         self, commands: Sequence[float], stopped: bool = False, follow_line: bool = False
     ) -> None:
-        """One step with bolster ``commands`` (rad, front and rear): outputs ``y`` and state
-        ``x`` at the current instant, then advance. ``follow_line``: the speed target is
-        the line speed at the car centre; ``stopped``: brake to a halt."""
+        """One step: outputs ``y`` and state ``x`` at the current instant, then advance.
+
+        Parameters
+        ----------
+        commands : sequence of float
+            Bolster angle commands (rad), front and rear (ignored by a car that does not
+            tilt).
+        stopped : bool, default False
+            Brake to a halt.
+        follow_line : bool, default False
+            The speed target is the line speed at the car centre.
+        """
         if self.vertical is not None:  # at this instant's s and v, before the car moves on
             self.vertical.step(self.state)
         _step(*self._step_args, bool(stopped), bool(follow_line))
@@ -365,17 +402,49 @@ class RealtimeCar:
             servo_step(self._servo_params, state, hits, float(command), torque)
 
     def ahead(self, s0: float, ds: float, out: np.ndarray) -> None:
-        """Curvature (1/m), cant angle (rad), line speed (m/s) at s0 + i·ds (m) into
-        out[:, i] (any float array of 3 rows)."""
+        """The track ahead, written into ``out``.
+
+        Parameters
+        ----------
+        s0 : float
+            First point (m).
+        ds : float
+            Spacing (m).
+        out : ndarray, shape (3, n)
+            Any float array: curvature (1/m), cant angle (rad), line speed (m/s) at
+            s0 + i·ds in column i.
+        """
         _ahead(self.track, s0, ds, self.line.rail_spacing, out)
 
     # ---- readouts ----------------------------------------------------------------
     def output(self, name: str) -> float:
-        """The output ``name`` (one of `names`) of the instant just left, in its unit."""
+        """One output of the instant just left.
+
+        Parameters
+        ----------
+        name : str
+            One of `names`.
+
+        Returns
+        -------
+        float
+            Its value, in its unit (SI).
+        """
         return float(self.y[self.output_rows[name]])
 
     def body(self, name: str) -> tuple[float, ...]:
-        """Body y, roll, yaw and their rates relative to the track frame (m, rad, m/s, rad/s)."""
+        """One body's motion relative to the track frame.
+
+        Parameters
+        ----------
+        name : str
+            A body of the model (car_body, bogie_1, …).
+
+        Returns
+        -------
+        tuple of float
+            y, roll, yaw and their rates (m, rad, rad, m/s, rad/s, rad/s).
+        """
         return tuple(self.x[self.body_rows[name]].tolist())
 
     def bolster_angles(self) -> tuple[float, ...]:

@@ -37,8 +37,19 @@ _PR_SET_TIMERSLACK = 29
 
 
 class Pacer:
-    """Ticks every ``period`` (s) on the monotonic clock; ``spin`` (s) before each tick it
-    stops sleeping and spins."""
+    """Ticks every ``period`` on the monotonic clock, sleeping, then spinning just before
+    each tick.
+
+    Parameters
+    ----------
+    period : float
+        Tick period (s).
+    spin : float, default 0.0002
+        How long before each tick it stops sleeping and spins (s).
+    max_behind : int, default 50
+        Ticks behind after which the grid slips to now instead of catching up (counted in
+        ``slips``).
+    """
 
     def __init__(self, period: float, spin: float = 0.0002, max_behind: int = 50):
         self.period_ns = int(round(period * 1e9))
@@ -54,9 +65,19 @@ class Pacer:
         self.next_ns = now_ns()
 
     def wait(self, early: Callable[[], object] | None = None) -> int:
-        """Block until the next tick; its lateness (ns) when it returns. ``early()``, if
-        given, runs when the sleep ends, before the spin: work for the tick that can be
-        done ahead of it (its duration in `early_ns`)."""
+        """Block until the next tick.
+
+        Parameters
+        ----------
+        early : callable, optional
+            Runs when the sleep ends, before the spin: work for the tick that can be
+            done ahead of it (its duration in ``early_ns``).
+
+        Returns
+        -------
+        int
+            The tick's lateness when it returns (ns).
+        """
         target = self.next_ns
         wake = target - self.spin_ns
         remaining = wake - now_ns()
@@ -101,6 +122,7 @@ class Durations:
         return i
 
     def add(self, ns: int) -> None:
+        """Count one duration (ns; negative counts as 0)."""
         self.counts[self._bin(ns)] += 1
         self.n += 1
         if ns > self.max_ns:
@@ -112,8 +134,27 @@ class Durations:
         return float(i) if i < FINE_BINS else float((i - FINE_BINS + FINE_BINS // 1000) * 1000)
 
     def share_at_least(self, ns: int) -> float:
-        """Share of the durations ≥ ``ns`` (exact on the bins' edges: whole µs below
-        10 ms, whole ms above); 0 if none."""
+        """The share of the durations at or above a threshold.
+
+        Parameters
+        ----------
+        ns : int
+            The threshold (ns): exact on the bins' edges (whole µs below 10 ms, whole ms
+            above).
+
+        Returns
+        -------
+        float
+            Share in 0–1; 0 if nothing was counted.
+
+        Examples
+        --------
+        >>> d = Durations()
+        >>> for ns in (500, 1500, 2500, 20_000_000):
+        ...     d.add(ns)
+        >>> d.share_at_least(2000), d.share_at_least(10_000_000)
+        (0.5, 0.25)
+        """
         if not self.n:
             return 0.0
         counts = np.frombuffer(self.counts, dtype=np.int64)
@@ -160,6 +201,7 @@ class StepStats:
         return self.steps > self.warmup_steps
 
     def add(self, compute_ns: int, late_ns: int) -> None:
+        """Count one step: its compute time and its start lateness (ns)."""
         recent_compute, recent_late = self._recent
         i = self.steps % len(recent_compute)
         recent_compute[i], recent_late[i] = compute_ns, late_ns
@@ -241,7 +283,21 @@ def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dic
     ``priority``, all memory locked (mlockall: no page faults in the loop) and CPU idle
     states held at 0 µs wake-up latency while the process lives (it costs the idle CPUs
     their power saving). Timer slack is cut to `TIMER_SLACK_NS` either way (it applies
-    to SCHED_OTHER only). Returns what was applied and, per refusal, the reason."""
+    to SCHED_OTHER only).
+
+    Parameters
+    ----------
+    enable : bool, default True
+        Ask for it; False: only the timer slack.
+    priority : int, default RT_PRIORITY
+        SCHED_FIFO priority.
+
+    Returns
+    -------
+    dict
+        ``requested``, ``policy``, ``priority``, ``memory_locked``, ``cpu_latency_held``
+        and ``refused`` (what was refused, with the reason).
+    """
     try:
         _libc().prctl(_PR_SET_TIMERSLACK, TIMER_SLACK_NS, 0, 0, 0)
     except AttributeError:  # no prctl: not Linux
@@ -276,7 +332,18 @@ def realtime_scheduling(enable: bool = True, priority: int = RT_PRIORITY) -> dic
 
 
 def describe_scheduling(applied: dict[str, Any]) -> str:
-    """One line for the log: the policy, the memory lock and what was refused."""
+    """One line for the log: the policy, the memory lock and what was refused.
+
+    Parameters
+    ----------
+    applied : dict
+        What `realtime_scheduling` returned.
+
+    Returns
+    -------
+    str
+        E.g. ``SCHED_OTHER (real-time scheduling turned off), memory not locked``.
+    """
     text = f"{applied['policy']}" + (
         f" priority {applied['priority']}" if applied["priority"] else ""
     )

@@ -23,7 +23,18 @@ _F = TypeVar("_F", bound=Callable[..., None])
 
 
 def compiled(function: _F) -> _F:
-    """``numba.njit(cache=True)``, typed: mypy sees the Python function's signature."""
+    """``numba.njit(cache=True)``, typed: mypy sees the Python function's signature.
+
+    Parameters
+    ----------
+    function : callable
+        A kernel returning None (it writes into its array arguments).
+
+    Returns
+    -------
+    callable
+        The compiled function (compiled, or loaded from numba's cache, at its first call).
+    """
     return cast(_F, numba.njit(cache=True)(function))
 
 

@@ -19,6 +19,8 @@ Bound = tuple[float, float]
 
 
 class MsgType(IntEnum):
+    """The header's message type."""
+
     VEHICLE_STATE = 1
     TRACK_PREVIEW = 2
     TCU_SENSOR = 3
@@ -30,6 +32,8 @@ class MsgType(IntEnum):
 
 
 class Subsystem(IntEnum):
+    """SUBSYSTEM_STATUS.subsystem: who sends the status."""
+
     DYNAMICS = 1
     TCU = 2
     MOTION = 3

@@ -57,8 +57,23 @@ Destinations = Iterable[tuple[str, int]]  # (host, port) of each receiver
 
 
 def read_key(path: str | Path) -> bytes:
-    """The shared key in ``path``: its bytes, surrounding whitespace removed (e.g. the
-    output of ``head -c 32 /dev/urandom | base64``); `InputError` if unreadable or short."""
+    """The shared key in a key file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The key file, e.g. the output of ``head -c 32 /dev/urandom | base64``.
+
+    Returns
+    -------
+    bytes
+        Its bytes, surrounding whitespace removed.
+
+    Raises
+    ------
+    InputError
+        The file cannot be read, or holds fewer than `KEY_MIN` bytes.
+    """
     try:
         key = Path(path).read_bytes().strip()
     except OSError as exc:
@@ -82,15 +97,29 @@ class Signer:
         self._mac = hmac.new(key, digestmod=hashlib.sha256)
 
     def tag(self, data: Datagram) -> bytes:
+        """The `TAG_SIZE`-byte tag of ``data``."""
         mac = self._mac.copy()
         mac.update(data)
         return mac.digest()[:TAG_SIZE]
 
     def sign(self, data: Datagram) -> bytes:
+        """``data`` with its tag appended."""
         return bytes(data) + self.tag(data)
 
     def verify(self, data: Datagram) -> memoryview | None:
-        """The datagram without its tag if the tag is right, else None."""
+        """The datagram without its tag if the tag is right, else None.
+
+        Parameters
+        ----------
+        data : bytes, bytearray or memoryview
+            A datagram as received, tag last.
+
+        Returns
+        -------
+        memoryview or None
+            A view of ``data`` without the tag; None for a wrong tag or a datagram no
+            longer than one.
+        """
         if len(data) <= TAG_SIZE:
             return None
         body = memoryview(data)[:-TAG_SIZE]
@@ -98,7 +127,30 @@ class Signer:
 
 
 def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]:
-    """ "host:port" or "port" → (host, port)."""
+    """An address as (host, port).
+
+    Parameters
+    ----------
+    text : str
+        ``host:port``, or ``port`` alone.
+    default_host : str, default "127.0.0.1"
+        The host when ``text`` names none.
+
+    Returns
+    -------
+    tuple of (str, int)
+        Host and port.
+
+    Raises
+    ------
+    InputError
+        Not a number for the port, or a port outside 0–65535.
+
+    Examples
+    --------
+    >>> parse_address("10.0.0.2:47100"), parse_address("47101")
+    (('10.0.0.2', 47100), ('127.0.0.1', 47101))
+    """
     host, _, port = text.rpartition(":")
     try:
         number = int(port)
@@ -110,8 +162,26 @@ def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]
 
 
 def free_port_block(n: int, host: str = "127.0.0.1") -> int:
-    """The first of ``n`` consecutive UDP ports free on ``host`` just now (e.g. a
-    ``--base-port`` for a second simulator beside a running one)."""
+    """The first of consecutive UDP ports free just now, e.g. a ``--base-port`` for a
+    second simulator beside a running one.
+
+    Parameters
+    ----------
+    n : int
+        How many consecutive ports.
+    host : str, default "127.0.0.1"
+        Where they must be free.
+
+    Returns
+    -------
+    int
+        The first port of the block.
+
+    Raises
+    ------
+    OSError
+        No such block found in 50 tries.
+    """
     for _ in range(50):
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
             probe.bind((host, 0))
@@ -134,6 +204,8 @@ def free_port_block(n: int, host: str = "127.0.0.1") -> int:
 
 @dataclass
 class Counters:
+    """What an endpoint counted: packets accepted and dropped by reason, sent, lost."""
+
     received: int = 0
     malformed: int = 0
     version: int = 0
@@ -151,6 +223,7 @@ class Counters:
 
     @property
     def dropped(self) -> int:
+        """Packets rejected, over all reasons."""
         return (
             self.malformed
             + self.version
@@ -179,6 +252,8 @@ class SequenceTracker:
         self._jumped: dict[tuple[int, int], int] = {}  # (type, session) → seq of a jump
 
     def accept(self, header: Header) -> bool:
+        """Whether a packet with ``header`` is taken (in order, not a duplicate, not a
+        jump); counts what it is not, and what went missing."""
         sessions = self._last.setdefault(header.type, {})
         last = sessions.get(header.session)
         if last is None:
@@ -270,19 +345,50 @@ class Endpoint:
         return seq
 
     def send(self, message: Message, destinations: Destinations, sim_time: float) -> None:
-        """Send ``message`` to each (host, port); its type's next seq, stamped now."""
+        """Send a message to each receiver: its type's next seq, stamped now.
+
+        Parameters
+        ----------
+        message : Message
+            Any of the message classes.
+        destinations : iterable of (str, int)
+            (host, port) of each receiver.
+        sim_time : float
+            Simulation time (s) for the header.
+        """
         mtype = message.TYPE
         data = encode(message, self._next_seq(mtype), self.session, now_ns(), sim_time)
         self.send_raw(data, destinations)
 
     def datagram(self, mtype: MsgType) -> bytearray:
-        """The datagram of ``mtype`` allocated once for `send_datagram`: write its payload
-        in place (after the header, in layout order)."""
+        """The datagram of a type, allocated once for `send_datagram`.
+
+        Parameters
+        ----------
+        mtype : MsgType
+            The message type.
+
+        Returns
+        -------
+        bytearray
+            `SIZES` [mtype] bytes: write the payload in place, after the header
+            (`HEADER_SIZE`), in layout order.
+        """
         return self._datagrams[mtype]
 
     def send_datagram(self, mtype: MsgType, destinations: Destinations, sim_time: float) -> None:
-        """As `send`, for the payload already in `datagram` (mtype): stamped and sent,
-        no message object, no new bytes."""
+        """As `send`, for the payload already written in `datagram` (mtype): stamped and
+        sent, no message object, no new bytes.
+
+        Parameters
+        ----------
+        mtype : MsgType
+            The message type.
+        destinations : iterable of (str, int)
+            (host, port) of each receiver.
+        sim_time : float
+            Simulation time (s) for the header.
+        """
         data = self._datagrams[mtype]
         HEADER.pack_into(
             data, 0, MAGIC, VERSION, mtype, self._next_seq(mtype), self.session, now_ns(), sim_time
@@ -290,7 +396,16 @@ class Endpoint:
         self.send_raw(data, destinations)
 
     def send_raw(self, data: Datagram, destinations: Destinations) -> None:
-        """Send ``data`` (signed when the endpoint has a key) to each (host, port)."""
+        """Send bytes as they are (signed when the endpoint has a key) to each receiver;
+        send errors are counted, not raised.
+
+        Parameters
+        ----------
+        data : bytes, bytearray or memoryview
+            One datagram.
+        destinations : iterable of (str, int)
+            (host, port) of each receiver.
+        """
         if self.signer is not None:
             data = self.signer.sign(data)
         for dest in destinations:
@@ -301,9 +416,19 @@ class Endpoint:
                 self.counters.send_errors += 1
 
     def poll(self, limit: int = POLL_LIMIT) -> list[Packet]:
-        """Drain the socket, at most ``limit`` datagrams (the rest wait for the next poll:
-        a peer sending faster than this node decodes does not stall its loop): the
-        packets accepted, in arrival order; updates ``latest``."""
+        """Drain the socket; updates ``latest``.
+
+        Parameters
+        ----------
+        limit : int, default POLL_LIMIT
+            Datagrams taken at most; the rest wait for the next poll (a peer sending
+            faster than this node decodes does not stall its loop).
+
+        Returns
+        -------
+        list of Packet
+            The packets accepted, in arrival order; the rest are counted by reason.
+        """
         accepted: list[Packet] = []
         for _ in range(limit):
             try:
@@ -341,7 +466,13 @@ class Endpoint:
         return accepted
 
     def wait_readable(self, timeout: float) -> None:
-        """Block until a datagram is waiting or ``timeout`` (s) passes."""
+        """Block until a datagram is waiting or ``timeout`` passes.
+
+        Parameters
+        ----------
+        timeout : float
+            Seconds at most (negative: none).
+        """
         select.select([self.sock], [], [], max(timeout, 0.0))
 
     def close(self) -> None:

@@ -18,8 +18,20 @@ TRACK_COLS = np.array([CURVATURE, CANT, GRADIENT, HEADING])  # of RealtimeCar.tr
 
 
 def doubles(link: Endpoint, mtype: MsgType) -> np.ndarray:
-    """The float64 fields that lead the payload of ``link``'s datagram for ``mtype``, as a
-    writable array on its bytes."""
+    """The float64 fields that lead a payload, as a writable array on the datagram.
+
+    Parameters
+    ----------
+    link : Endpoint
+        The link whose datagram (`Endpoint.datagram`) is written.
+    mtype : MsgType
+        The message type.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Little-endian float64 view of the payload's leading ``d`` fields, in layout order.
+    """
     n = 0
     for code, count, *_ in LAYOUTS[mtype].values():
         if code != "d":
@@ -39,10 +51,25 @@ def sensor_payload(
     rows: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """TCU_SENSOR payload into ``out`` from the car at ``s`` (m), ``v`` (m/s) and its
-    arrays. ``rows``: y rows of sensor_ay, floor_ay, car_roll, the bolster torques (−1:
-    none), x rows of the front bogie's yaw and roll rates and the car body's roll rate;
-    frame columns 0, 1 are the car body's and the front bogie's."""
+    """The TCU_SENSOR payload from the car's arrays, into ``out``.
+
+    Parameters
+    ----------
+    s, v : float
+        Car centre position (m) and speed (m/s).
+    x, y : ndarray
+        The car's state [q, q̇] and outputs (`RealtimeCar.x`, ``y``).
+    frame : ndarray, shape (3, n_bodies)
+        Track frame a_t, ω, yaw rate per body; columns 0, 1 the car body's and the front
+        bogie's.
+    servo : ndarray, shape (3, n_servos)
+        Servo angle, rate, reference per bolster (none: zeros are sent).
+    rows : ndarray of int, shape (8,)
+        y rows of sensor_ay, floor_ay, car_roll, the two bolster torques (−1: none), x
+        rows of the front bogie's yaw and roll rates and the car body's roll rate.
+    out : ndarray, shape (12,)
+        The payload's float64 fields (`doubles`).
+    """
     out[0], out[1], out[2] = s, v, y[rows[0]]
     out[3] = frame[2, 1] + x[rows[5]]
     out[4] = frame[1, 1] + x[rows[6]]
@@ -68,12 +95,33 @@ def state_payload(
     constants: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """VEHICLE_STATE float64 fields into ``out`` from the car's arrays (``state``: s, v, a
-    at `POSITION`, `SPEED`, `ACCEL`). ``track_cols``: columns of the curvature, cant,
-    gradient and heading in ``track_row``; ``body_rows``: x rows of the car body, front
-    and rear bogie (y, roll, yaw, rates); ``y_rows``: y rows of seat_ay and floor_ay;
-    ``vertical``: the vertical car's outputs (`VERTICAL_OUTPUTS`; zeros without one);
-    ``constants``: the line's start km (`Line.km`), rail spacing G (m), gravity g (m/s²)."""
+    """The VEHICLE_STATE float64 fields from the car's arrays, into ``out``.
+
+    Parameters
+    ----------
+    state : ndarray, shape (6,)
+        `RealtimeCar.state`: s, v, a at `POSITION`, `SPEED`, `ACCEL`.
+    x, y : ndarray
+        The car's state [q, q̇] and outputs.
+    frame : ndarray, shape (3, n_bodies)
+        Track frame a_t, ω, yaw rate per body (column 0: the car body).
+    track_row : ndarray, shape (8,)
+        The track table at the car centre (`RealtimeCar.track_row`).
+    track_cols : ndarray of int, shape (4,)
+        Its columns of the curvature, cant, gradient and heading (`TRACK_COLS`).
+    servo : ndarray, shape (3, n_servos)
+        Servo angle, rate, reference per bolster.
+    body_rows : ndarray of int, shape (3, 6)
+        x rows of the car body, front and rear bogie (y, roll, yaw, their rates).
+    y_rows : ndarray of int, shape (2,)
+        y rows of seat_ay and floor_ay.
+    vertical : ndarray, shape (6,)
+        The vertical car's outputs (`VERTICAL_OUTPUTS`; zeros without one).
+    constants : ndarray, shape (3,)
+        The line's start km, rail spacing G (m), gravity g (m/s²).
+    out : ndarray, shape (42,)
+        The payload's float64 fields (`doubles`).
+    """
     s, v, a = state[POSITION], state[SPEED], state[ACCEL]
     start_km, G, g = constants[0], constants[1], constants[2]
     k, D = track_row[track_cols[0]], track_row[track_cols[1]]

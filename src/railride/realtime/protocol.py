@@ -186,7 +186,40 @@ _TYPES = {int(t): t for t in MESSAGES}  # header type number → MsgType
 
 
 def encode(message: Message, seq: int, session: int, t_send_ns: int, sim_time: float) -> bytes:
-    """One datagram for ``message`` (any of the message dataclasses)."""
+    """One datagram for a message.
+
+    Parameters
+    ----------
+    message : Message
+        Any of the message classes (`railride.realtime.messages`); array fields of their
+        layout's length.
+    seq : int
+        Sequence number of this type from this sender (taken mod 2³²).
+    session : int
+        The sender's session number (mod 2³²).
+    t_send_ns : int
+        The sender's monotonic clock (ns, mod 2⁶⁴).
+    sim_time : float
+        Simulation time (s).
+
+    Returns
+    -------
+    bytes
+        Header and payload, `SIZES` [type] bytes, little-endian.
+
+    Raises
+    ------
+    ValueError
+        An array field of the wrong length.
+    struct.error
+        A value its struct code cannot hold (an integer field out of range).
+
+    Examples
+    --------
+    >>> data = encode(TiltCommand(echo_seq=7, active=1, angle=(0.01, 0.02)), 3, 9, 0, 1.5)
+    >>> len(data) == SIZES[MsgType.TILT_COMMAND] == 32 + 4 + 4 + 8 + 16
+    True
+    """
     mtype = message.TYPE
     values: list[float] = []
     for field, (_code, count, *_rest) in LAYOUTS[mtype].items():
@@ -210,7 +243,24 @@ def encode(message: Message, seq: int, session: int, t_send_ns: int, sim_time: f
 
 
 def decode_header(data: Datagram) -> Header:
-    """The header of a datagram, checked: magic, version, known type, exact size."""
+    """The header of a datagram, checked: magic, version, known type, exact size, and a
+    sim_time within ±`TIME`.
+
+    Parameters
+    ----------
+    data : bytes, bytearray or memoryview
+        One datagram.
+
+    Returns
+    -------
+    Header
+        Its fields, the type as a `MsgType`.
+
+    Raises
+    ------
+    ProtocolError
+        Any of the checks fails; the message says which.
+    """
     if len(data) < HEADER_SIZE:
         raise ProtocolError(f"truncated: {len(data)} bytes, header needs {HEADER_SIZE}")
     magic, version, mtype, seq, session, t_send, sim_time = HEADER.unpack_from(data)
@@ -229,8 +279,32 @@ def decode_header(data: Datagram) -> Header:
 
 
 def decode(data: Datagram) -> tuple[Header, Message]:
-    """(Header, message) from one datagram; `ProtocolError` if it is not valid: every number
-    finite and within `BOUNDS`, every enum one of its values."""
+    """The header and message of one datagram, every number checked.
+
+    Parameters
+    ----------
+    data : bytes, bytearray or memoryview
+        One datagram.
+
+    Returns
+    -------
+    header : Header
+        As `decode_header`.
+    message : Message
+        The message class of its type, array fields as tuples.
+
+    Raises
+    ------
+    ProtocolError
+        Not a valid packet: the header's checks (`decode_header`), a number non-finite or
+        outside `BOUNDS` (the field named), an enum field not one of its values.
+
+    Examples
+    --------
+    >>> header, m = decode(encode(TiltCommand(echo_seq=7, active=1, angle=(0.01, 0.02)), 3, 9, 0, 1.5))
+    >>> header.type.name, header.seq, m.angle
+    ('TILT_COMMAND', 3, (0.01, 0.02))
+    """
     header = decode_header(data)
     mtype = header.type
     values = PAYLOADS[mtype].unpack_from(data, HEADER_SIZE)
@@ -257,7 +331,21 @@ def _refusal(what: str, value: float, low: float, high: float) -> str:
 
 
 def describe(header: Header, message: Message) -> str:
-    """One readable line: type, seq, times, then the fields."""
+    """One readable line: type, seq, session, times, then the fields.
+
+    Parameters
+    ----------
+    header : Header
+        The packet's header.
+    message : Message
+        Its message.
+
+    Returns
+    -------
+    str
+        ``TYPE seq=… session=… t_send=… sim=… field=value …``: floats to 6 significant
+        digits, arrays longer than 6 cut to their first 3 and "…".
+    """
     parts: list[str] = []
     for field, value in zip((f.name for f in fields(message)), astuple(message), strict=True):
         if isinstance(value, tuple):

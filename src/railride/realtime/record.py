@@ -48,7 +48,22 @@ class Recorder:
 
 
 def record(path: Path, bind: tuple[str, int], duration: float | None) -> int:
-    """Record what arrives at ``bind`` until SIGINT or ``duration`` (s); the count."""
+    """Record what arrives at an address into a capture file.
+
+    Parameters
+    ----------
+    path : Path
+        The capture file written.
+    bind : tuple of (str, int)
+        (host, port) to listen on.
+    duration : float or None
+        Seconds to record; None: until SIGINT.
+
+    Returns
+    -------
+    int
+        Datagrams recorded.
+    """
     recorder = Recorder(path)
     link = Endpoint(bind, tap=recorder)
     print(f"record: listening on {link.address[0]}:{link.address[1]} → {path}", file=sys.stderr)
@@ -66,7 +81,27 @@ def record(path: Path, bind: tuple[str, int], duration: float | None) -> int:
 
 
 def read_capture(path: Path) -> Iterator[tuple[int, tuple[str, int], bytes]]:
-    """(t_recv_ns, source, datagram) per record; `InputError` if not a capture file."""
+    """The records of a capture file.
+
+    Parameters
+    ----------
+    path : Path
+        A capture file (`record`).
+
+    Yields
+    ------
+    t_recv_ns : int
+        When it arrived (ns, the recorder's monotonic clock).
+    source : tuple of (str, int)
+        Who sent it.
+    datagram : bytes
+        What arrived.
+
+    Raises
+    ------
+    InputError
+        The file cannot be read, is not a capture file, or is cut short.
+    """
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
@@ -84,7 +119,19 @@ def read_capture(path: Path) -> Iterator[tuple[int, tuple[str, int], bytes]]:
 
 
 def decode_lines(path: Path) -> Iterator[str]:
-    """One readable line per record: time from the first, source, then the message."""
+    """One readable line per record of a capture file.
+
+    Parameters
+    ----------
+    path : Path
+        A capture file.
+
+    Yields
+    ------
+    str
+        Time from the first record (s), source, then the message (`describe`), or why it
+        is not a valid packet.
+    """
     t0 = None
     for t, source, datagram in read_capture(path):
         t0 = t if t0 is None else t0
@@ -96,7 +143,27 @@ def decode_lines(path: Path) -> Iterator[str]:
 
 
 def replay(path: Path, destinations: Iterable[tuple[str, int]], speed: float = 1.0) -> int:
-    """Send the capture's datagrams to ``destinations``; returns how many were sent."""
+    """Send a capture's datagrams again, each restamped with a new session and send time.
+
+    Parameters
+    ----------
+    path : Path
+        A capture file.
+    destinations : iterable of (str, int)
+        (host, port) of each receiver.
+    speed : float, default 1.0
+        Pace against the recording (2: twice as fast); 0: as fast as possible.
+
+    Returns
+    -------
+    int
+        Datagrams sent.
+
+    Raises
+    ------
+    InputError
+        A negative or NaN ``speed``, or a file `read_capture` refuses.
+    """
     if not speed >= 0:
         raise InputError(f"must be >= 0, got {speed}", key="--pace")
     records = list(read_capture(path))

@@ -53,7 +53,28 @@ class Impairment:
 
 
 def fate(imp: Impairment, rng: random.Random) -> tuple[float, bool, int] | None:
-    """What becomes of one datagram: None (dropped) or (delay s, held back, copies 1 or 2)."""
+    """What becomes of one datagram.
+
+    Parameters
+    ----------
+    imp : Impairment
+        The impairment.
+    rng : random.Random
+        The relay's seeded generator (one draw per decision, so a seed repeats a run).
+
+    Returns
+    -------
+    tuple of (float, bool, int) or None
+        None: dropped; else its delay (s), whether it is held back (``reorder``), and
+        its copies (1, or 2 when duplicated).
+
+    Examples
+    --------
+    >>> fate(Impairment(loss=1.0), random.Random(0)) is None
+    True
+    >>> fate(Impairment(delay=0.01), random.Random(0))
+    (0.01, False, 1)
+    """
     if rng.random() < imp.loss:
         return None
     d = max(imp.delay + rng.uniform(-imp.jitter, imp.jitter), 0.0)
@@ -73,6 +94,7 @@ class FlowView:
     out_of_order: int = 0
 
     def sent(self, index: int) -> None:
+        """Count the datagram of arrival ``index`` as sent on to the receiver."""
         if self.first is None:
             self.first = self.newest = index
             self.in_order = 1
@@ -85,11 +107,15 @@ class FlowView:
 
     @property
     def lost(self) -> int:
+        """What the receiver will count as lost: gaps in the sequence it took."""
         return 0 if self.first is None else self.newest - self.first + 1 - self.in_order
 
 
 @dataclass
 class RouteCounters:
+    """What the relay did on one route: datagrams received, sent, dropped, delayed, held,
+    duplicated, cut, send errors, and per flow what the receiver will count."""
+
     received: int = 0
     sent: int = 0
     dropped: int = 0
@@ -122,7 +148,18 @@ class RouteCounters:
 
 
 def flow_key(data: bytes) -> FlowKey:
-    """(type, session) of a protocol datagram, () for anything else."""
+    """The flow a datagram belongs to.
+
+    Parameters
+    ----------
+    data : bytes
+        One datagram.
+
+    Returns
+    -------
+    tuple of int
+        (message type, session) of a protocol datagram, () for anything else.
+    """
     if len(data) >= FLOW_HEADER and data[:4] == MAGIC:
         return (int.from_bytes(data[6:8], "little"), int.from_bytes(data[12:16], "little"))
     return ()
@@ -189,7 +226,13 @@ class Relay:
         c.flows.setdefault(key, FlowView()).sent(index)
 
     def step(self, timeout: float) -> None:
-        """Wait up to ``timeout`` (s) or the next due datagram; take arrivals, send due."""
+        """Wait for arrivals or the next due datagram; take the arrivals, send what is due.
+
+        Parameters
+        ----------
+        timeout : float
+            Seconds to wait at most.
+        """
         if self.queue:
             timeout = min(timeout, max((self.queue[0][0] - now_ns()) / 1e9, 0.0))
         readable, _, _ = select.select(self.socks, [], [], timeout)
@@ -207,7 +250,13 @@ class Relay:
         self.flush(now_ns())
 
     def flush(self, until_ns: int | None = None) -> None:
-        """Send everything due by ``until_ns`` (all that is queued with None), in due order."""
+        """Send what is due, in due order.
+
+        Parameters
+        ----------
+        until_ns : int, optional
+            Send what is due by this time (ns, monotonic); None: all that is queued.
+        """
         while self.queue and (until_ns is None or self.queue[0][0] <= until_ns):
             _, _, route, key, index, data = heapq.heappop(self.queue)
             self._send(route, key, index, data)

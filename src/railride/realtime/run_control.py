@@ -49,8 +49,34 @@ class Refused(ValueError):
 
 
 def transition(state: RunState, action: Action) -> RunState:
-    """The run state after ``action`` in ``state``; `Refused` with the reason if it does
-    not apply. Action.NONE (settings only) leaves the state."""
+    """The run state after a run command.
+
+    Parameters
+    ----------
+    state : RunState
+        The run state now.
+    action : Action
+        The operator's command; Action.NONE (settings only) leaves the state.
+
+    Returns
+    -------
+    RunState
+        The state the command leads to.
+
+    Raises
+    ------
+    Refused
+        The command does not apply in ``state``; the message says why.
+
+    Examples
+    --------
+    >>> transition(RunState.READY, Action.START).name
+    'RUNNING'
+    >>> transition(RunState.RUNNING, Action.RESET)
+    Traceback (most recent call last):
+    ...
+    railride.realtime.run_control.Refused: reset refused: the train is running: stop or pause it first
+    """
     if action == Action.NONE:
         return state
     reason = _REASONS.get((state, action))
@@ -62,6 +88,26 @@ def transition(state: RunState, action: Action) -> RunState:
 
 
 def arrived(state: RunState, s: float, v: float, s_end: float) -> bool:
-    """True when a RUNNING train (position ``s``, speed ``v``; m, m/s) stands within
-    `ARRIVAL_DISTANCE` of the end of its run ``s_end`` (m)."""
+    """Whether a running train has arrived at the end of its run.
+
+    Parameters
+    ----------
+    state : RunState
+        The run state.
+    s, v : float
+        Position (m) and speed (m/s) of the train.
+    s_end : float
+        The end of the run (m).
+
+    Returns
+    -------
+    bool
+        True when it is RUNNING, stands (below `STANDING_SPEED`) and is within
+        `ARRIVAL_DISTANCE` of ``s_end``.
+
+    Examples
+    --------
+    >>> arrived(RunState.RUNNING, 996.0, 0.0, 1000.0), arrived(RunState.RUNNING, 990.0, 0.0, 1000.0)
+    (True, False)
+    """
     return state == RunState.RUNNING and v < STANDING_SPEED and s_end - s <= ARRIVAL_DISTANCE

@@ -389,7 +389,19 @@ class SimNode:
 
     # ---- the loop ------------------------------------------------------------------
     def run(self, duration: float | None) -> dict[str, Any]:
-        """Paced loop until SIGINT or ``duration`` (s of wall time); returns the summary."""
+        """The paced loop, with real-time scheduling when permitted and the garbage
+        collector off; closes the link at the end.
+
+        Parameters
+        ----------
+        duration : float or None
+            Seconds of wall time; None: until SIGINT.
+
+        Returns
+        -------
+        dict
+            `summary`.
+        """
         self.scheduling = realtime_scheduling(self.config.realtime)
         self.log(f"sim: scheduling {describe_scheduling(self.scheduling)}")
         pacer = Pacer(self.config.dt, self.config.spin)
@@ -416,8 +428,19 @@ class SimNode:
         return self.summary(pacer)
 
     def summary(self, pacer: Pacer) -> dict[str, Any]:
-        """What the run did (positions, times, timeouts, pacing, latencies, link counts), printed
-        as one JSON line and returned."""
+        """What the run did, printed as one JSON line.
+
+        Parameters
+        ----------
+        pacer : Pacer
+            The loop's pacer (slips, sleep overshoot).
+
+        Returns
+        -------
+        dict
+            Positions (m), speed (m/s), run state, times (s), timeouts, pacing, drain and
+            latency percentiles (µs), send rates (Hz), step statistics, link counters.
+        """
         wall = (now_ns() - self.start_ns) / 1e9
         link = self.link.summary()
         rates = {k[5:]: v / wall for k, v in link.items() if k.startswith("sent_") and wall > 0}

@@ -57,8 +57,21 @@ TCU_PRIORITY = RT_PRIORITY - 10  # SCHED_FIFO: below the dynamics server, above 
 
 
 class ReferenceTcu:
-    """Sensor message in, tilt command out; the strategy's controller at step ``dt`` (s),
-    its command limited to ±``max_angle`` (rad, the bolster servo's end stop)."""
+    """Sensor message in, tilt command out.
+
+    Parameters
+    ----------
+    settings : TiltSettings
+        The tilt strategy and its filters.
+    gains : Gains
+        The vehicle's quasi-static gains (`railride.scenario.curving.gains`).
+    dt : float
+        The controller's step (s): the sensor packets' period.
+    preview_s : float
+        How far ahead the "preview" strategy reads the track (s at the current speed).
+    max_angle : float, default inf
+        Command limit ±max_angle (rad): the bolster servo's end stop.
+    """
 
     def __init__(
         self,
@@ -76,7 +89,14 @@ class ReferenceTcu:
         self.controller.reset()
 
     def operator(self, command: OperatorCommand) -> None:
-        """Obey an operator command: reset, tilt on or off, a new compensation ratio."""
+        """Obey an operator command: reset, tilt on or off, a new compensation ratio
+        (taken only within 0–1).
+
+        Parameters
+        ----------
+        command : OperatorCommand
+            The command received.
+        """
         if command.action == Action.RESET:
             self.controller.reset()
         if command.set & Set.TILT:
@@ -97,7 +117,19 @@ class ReferenceTcu:
         return float(plane_acceleration(v, k, phi))
 
     def measurements(self, m: TcuSensor) -> np.ndarray:
-        """The controller's measurements from a sensor message, in its order (SI)."""
+        """The controller's measurements from a sensor message.
+
+        Parameters
+        ----------
+        m : TcuSensor
+            The sensor message.
+
+        Returns
+        -------
+        ndarray, shape (n_measurements,)
+            In the controller's order (SI): floor and sensor lateral accelerations
+            (m/s²), car roll (rad), speed (m/s), the previewed track-plane acceleration.
+        """
         values = {
             "floor_ay": m.body_ay,
             "car_roll": m.body_roll,
@@ -112,7 +144,21 @@ class ReferenceTcu:
         )
 
     def command(self, sensor: TcuSensor, seq: int, t_send_ns: int) -> TiltCommand:
-        """Step the controller on ``sensor`` and answer it (echoing ``seq``, ``t_send_ns``)."""
+        """Step the controller on a sensor message and answer it.
+
+        Parameters
+        ----------
+        sensor : TcuSensor
+            The sensor message.
+        seq, t_send_ns : int
+            Its header's seq and send time (ns), echoed for the latency measurement.
+
+        Returns
+        -------
+        TiltCommand
+            The same angle (rad) for both bolsters, within ±max_angle; 0 and inactive
+            when tilt is off.
+        """
         angle = float(self.controller.step(self.measurements(sensor), self.dt)[0])
         angle = min(max(angle, -self.max_angle), self.max_angle) if self.enabled else 0.0
         return TiltCommand(
@@ -126,9 +172,25 @@ def serve(
     to: Destinations,
     log: Callable[[str], object] = lambda text: None,
 ) -> Packet | None:
-    """Take what ``link`` holds: previews and operator commands in arrival order, then the
-    newest sensor packet only (a late TCU answers the latest data), answered to each of
-    ``to``. The sensor packet answered, or None."""
+    """Take what a link holds: previews and operator commands in arrival order, then the
+    newest sensor packet only (a late TCU answers the latest data).
+
+    Parameters
+    ----------
+    tcu : ReferenceTcu
+        The unit.
+    link : Endpoint
+        Its link.
+    to : iterable of (str, int)
+        Where the tilt command goes (the dynamics server, monitors).
+    log : callable, optional
+        Takes a line of log text.
+
+    Returns
+    -------
+    Packet or None
+        The sensor packet answered, or None.
+    """
     for packet in link.poll():
         m = packet.message
         if isinstance(m, TrackPreview):
@@ -154,9 +216,33 @@ def run_tcu(
     realtime: bool = True,
     key: bytes | None = None,
 ) -> dict[str, object]:
-    """Serve until SIGINT or ``duration`` (s); returns the summary it prints.
-    ``realtime``: ask for real-time scheduling (`realtime_scheduling`); ``key``: the
-    shared key (`railride.realtime.link.read_key`) or None."""
+    """Serve sensor packets until SIGINT or a duration, with a status twice a second.
+
+    Parameters
+    ----------
+    tcu : ReferenceTcu
+        The unit.
+    bind : tuple of (str, int)
+        (host, port) it receives on.
+    sim : tuple of (str, int)
+        The dynamics server.
+    monitors : list of (str, int)
+        Also sent the commands and status.
+    duration : float or None
+        Seconds of wall time; None: until SIGINT.
+    log : callable, optional
+        Takes a line of log text (default: standard error).
+    realtime : bool, default True
+        Ask for real-time scheduling (`realtime_scheduling`, `TCU_PRIORITY`).
+    key : bytes, optional
+        The shared key (`railride.realtime.link.read_key`).
+
+    Returns
+    -------
+    dict
+        The summary it prints: commands answered, service time (µs), scheduling, the
+        link's counters.
+    """
     link = Endpoint(bind, key=key)
     log(
         f"tcu: listening on {link.address[0]}:{link.address[1]}, commands to "
@@ -208,10 +294,32 @@ def run_tcu(
 def build_tcu(
     scenario: CurvingScenario, base: Path | None, dt: float, gains: Gains | None = None
 ) -> ReferenceTcu:
-    """The reference TCU for a curving scenario's tilt section, stepping at ``dt`` (s).
+    """The reference TCU for a curving scenario's tilt section.
 
     Precedence distance: the car's own front bogie (the simulator runs the leading car).
-    Raises `InputError` for a vehicle that does not tilt (not of layout 'tilting-lateral')."""
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        Its vehicle and ``[tilt]`` section.
+    base : Path or None
+        Folder the vehicle path is relative to.
+    dt : float
+        The controller's step (s).
+    gains : Gains, optional
+        The vehicle's gains, if already computed (else from its assembled model).
+
+    Returns
+    -------
+    ReferenceTcu
+        Limited to the vehicle's ``max_angle_deg``.
+
+    Raises
+    ------
+    InputError
+        A vehicle that does not tilt (not of layout 'tilting-lateral'), or one `load`
+        refuses.
+    """
     vehicle = load(scenario.vehicle, base)
     params = vehicle.parameters
     if not isinstance(params, TiltingVehicle):

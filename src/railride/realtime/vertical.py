@@ -66,12 +66,24 @@ class VerticalCar:
         )
 
     def reset(self, state: np.ndarray) -> None:
-        """At rest on the rails at the car's position (``state`` of `RealtimeCar`)."""
+        """Put the car at rest on the rails at the tilting car's position.
+
+        Parameters
+        ----------
+        state : ndarray, shape (6,)
+            `RealtimeCar.state` (its s is read).
+        """
         rails, rail_x, rail_coef, rail_cols, row, u = self._args[:6]
         _rail_inputs(rails, state[POSITION], 0.0, rail_x, rail_coef, rail_cols, row, u)
         self.xi[:] = self.plant.shifted(self.plant.equilibrium(u), u)
         self.y[:] = 0.0
 
     def step(self, state: np.ndarray) -> None:
-        """One step at the car's s and v (``state`` of `RealtimeCar`): outputs, then advance."""
+        """One step at the tilting car's s and v: outputs ``y``, then advance.
+
+        Parameters
+        ----------
+        state : ndarray, shape (6,)
+            `RealtimeCar.state` (its s and v are read).
+        """
         _vertical_step(state, *self._args)

@@ -43,9 +43,13 @@ from railride.track.tables import numeric_columns, read_rows
 class LateralProfile(Protocol):
     """Lateral position of the left and right rails along the track (y left, m)."""
 
-    def lateral(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+    def lateral(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rail lateral positions (m, y left) at distances ``s`` (m): (left, right)."""
+        ...
 
-    def lateral_slope(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+    def lateral_slope(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Their slopes dy/ds (m/m) at ``s`` (m): (left, right)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -359,7 +363,18 @@ class RandomIrregularity(_TwoRail):
     extent = None  # random irregularities do not end
 
     def samples(self, name: str) -> Pair:
-        """(s, values) of a component on its synthesis grid, one period (for PSD estimates)."""
+        """A component on its synthesis grid, one period (for PSD estimates).
+
+        Parameters
+        ----------
+        name : str
+            One of the synthesised components.
+
+        Returns
+        -------
+        s, values : ndarray, shape (n,)
+            Positions (m) and the component (m).
+        """
         table = self.tables[name]
         return table.s[:-1], table.v[:-1]
 
@@ -376,11 +391,53 @@ def synthesise(
     start: float = 0.0,
     points_per_wavelength: int = 8,
 ) -> RandomIrregularity:
-    """Random irregularities over at least ``length`` m from ``start`` (m), from the FRA
-    class (1–6) or German level ("low"/"high") spectra, between ``wavelength_min`` and
-    ``wavelength_max`` (m; default: the spectrum's validity band). Reproducible: the same
-    ``seed`` gives the same profile, and each component has its own phase set (the same one
-    whichever other components are requested)."""
+    """Random irregularities from a spectrum family and level.
+
+    Reproducible: the same ``seed`` gives the same profile, and each component has its own
+    phase set (the same one whichever other components are requested).
+
+    Parameters
+    ----------
+    family : str
+        "fra" or "german" (`railride.track.spectra`).
+    level : int or str
+        FRA class 1–6, or German "low"/"high".
+    length : float
+        Record length at least (m), ≥ ``wavelength_max``; the record repeats with its
+        period P ≥ length.
+    wavelength_min, wavelength_max : float, optional
+        The band (m); default the spectrum's validity band.
+    seed : int, default 0
+        The random phases' seed.
+    components : sequence of str, default all four
+        Of "vertical", "alignment", "cross_level", "gauge".
+    start : float, default 0.0
+        Where the record starts (m).
+    points_per_wavelength : int, default 8
+        Grid points per λ_min (≥ 4).
+
+    Returns
+    -------
+    RandomIrregularity
+        Values and slopes of each component anywhere (cubic Hermite between grid points).
+
+    Raises
+    ------
+    InputError
+        An unknown family or level, a band outside the spectrum's, a length shorter than
+        λ_max, fewer than 4 points per wavelength.
+
+    Examples
+    --------
+    The same seed, the same rails; the record repeats with its period:
+
+    >>> a = synthesise("fra", 5, 400.0, seed=3, components=("vertical",))
+    >>> b = synthesise("fra", 5, 400.0, seed=3, components=("vertical",))
+    >>> bool(np.array_equal(a.vertical([10.0, 50.0])[0], b.vertical([10.0, 50.0])[0]))
+    True
+    >>> bool(np.isclose(a.component("vertical", 10.0), a.component("vertical", 10.0 + a.period)))
+    True
+    """
     specs = {c: spectrum(family, level, c, key="irregularity") for c in components}
     first = next(iter(specs.values()))
     lo, hi = first.band
@@ -438,10 +495,28 @@ class MeasuredProfile(_TwoRail):
 
     @classmethod
     def from_csv(cls, path: str | Path) -> MeasuredProfile:
-        """Read a CSV with a position column ``s_m`` or ``km`` and irregularities in mm:
-        per rail (``z_left_mm``, ``z_right_mm``, ``y_left_mm``, ``y_right_mm``) or as
-        components (``vertical_mm``, ``cross_level_mm``, ``alignment_mm``, ``gauge_mm``).
-        Values are held at the ends outside the measured range."""
+        """Read measured irregularities from a CSV file. Values are held at the ends
+        outside the measured range.
+
+        Parameters
+        ----------
+        path : str or Path
+            A CSV with a position column ``s_m`` (m) or ``km`` (km, from the first row)
+            and irregularities in mm: per rail (``z_left_mm``, ``z_right_mm``,
+            ``y_left_mm``, ``y_right_mm``) or as components (``vertical_mm``,
+            ``cross_level_mm``, ``alignment_mm``, ``gauge_mm``).
+
+        Returns
+        -------
+        MeasuredProfile
+            The components (m), values and slopes anywhere.
+
+        Raises
+        ------
+        InputError
+            Fewer than two rows, no position or irregularity column, positions that do
+            not increase, one rail of a pair, a component given twice, a non-number.
+        """
         rows = read_rows(path)
         header = set(rows[0]) if rows else set()
         if len(rows) < 2:

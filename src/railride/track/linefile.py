@@ -331,7 +331,20 @@ def line_from_dict(
 
 
 def check_extent(elements: list[Element], source: str | None) -> None:
-    """Refuse a line longer than the limit RAILRIDE_MAX_LINE_KM, naming its longest element."""
+    """Refuse a line longer than the limit RAILRIDE_MAX_LINE_KM, naming its longest element.
+
+    Parameters
+    ----------
+    elements : list of Element
+        The line's elements.
+    source : str or None
+        What the error names.
+
+    Raises
+    ------
+    InputError
+        The line is longer than the limit.
+    """
     total_km = sum(e.length for e in elements) / 1e3
     longest = max(elements, key=lambda e: e.length, default=None)
     where = f"{longest.name}.length_m" if longest is not None and longest.name else "line"
