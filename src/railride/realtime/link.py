@@ -162,8 +162,7 @@ def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]
 
 
 def free_port_block(n: int, host: str = "127.0.0.1") -> int:
-    """The first of consecutive UDP ports free just now, e.g. a ``--base-port`` for a
-    second simulator beside a running one.
+    """The first of consecutive UDP ports free just now (a second simulator's base port).
 
     Parameters
     ----------

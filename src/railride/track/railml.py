@@ -31,7 +31,8 @@ from pathlib import Path
 
 from railride.errors import InputError
 from railride.track.geometry import Element, Line
-from railride.track.linefile import MIN_RADIUS_M, check_extent
+from railride.track.linefile import check_extent
+from railride.track.lineforms import MIN_RADIUS_M
 
 _TRANSITION_NAMES = {
     "clothoid": "clothoid",
