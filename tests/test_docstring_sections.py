@@ -1,0 +1,229 @@
+"""The API pages (docs/api/*.md, mkdocstrings) show every public function and class of the
+documented packages with numpydoc sections: each parameter of the signature under Parameters
+(or, for a data class, its fields under Attributes) and a Returns section where the function
+returns a value. numpydoc's own parser and validator (numpydoc.validate) read the docstrings.
+
+The modules in TO_DO are those still without these sections: a module leaves the list once
+its docstrings are complete (a test says when), and a module not on it fails the test when one
+of its functions or classes loses a section."""
+
+import functools
+import importlib
+import inspect
+import pkgutil
+from pathlib import Path
+
+import pytest
+from numpydoc.docscrape import get_doc_object
+from numpydoc.validate import Validator
+
+DOCS_API = Path(__file__).resolve().parents[1] / "docs" / "api"
+PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md")) + ["files"]  # the API pages, files.py
+
+TO_DO = [  # modules whose public functions and classes still lack these sections
+    # being edited by other changes at the time (their owners write the sections)
+    "railride.track.irregularities",
+    "railride.track.linefile",
+    "railride.track.quasistatic",
+    "railride.track.railml",
+    # not written yet
+    "railride.analysis.frf",
+    "railride.analysis.loops",
+    "railride.analysis.plots",
+    "railride.analysis.ride",
+    "railride.analysis.spectral",
+    "railride.analysis.sweep",
+    "railride.cli",
+    "railride.cli.comfort_cmd",
+    "railride.cli.contact_cmd",
+    "railride.cli.curve_cmd",
+    "railride.cli.curving_cmd",
+    "railride.cli.fmu_cmd",
+    "railride.cli.frf_cmd",
+    "railride.cli.gui_cmd",
+    "railride.cli.modes_cmd",
+    "railride.cli.motion_cmd",
+    "railride.cli.realtime_cmd",
+    "railride.cli.record_cmd",
+    "railride.cli.run_cmd",
+    "railride.cli.stability_cmd",
+    "railride.cli.study_cmd",
+    "railride.cli.track_cmd",
+    "railride.comfort.en12299",
+    "railride.comfort.recording",
+    "railride.comfort.report",
+    "railride.comfort.weighting",
+    "railride.contact.conicity",
+    "railride.contact.creep",
+    "railride.contact.geometry",
+    "railride.contact.hertz",
+    "railride.contact.kik_piotrowski",
+    "railride.contact.profiles",
+    "railride.control.actuator",
+    "railride.control.affine_loop",
+    "railride.control.interface",
+    "railride.control.linear",
+    "railride.control.lqr",
+    "railride.control.modes",
+    "railride.control.plant",
+    "railride.control.servo",
+    "railride.control.suspension",
+    "railride.control.tilt",
+    "railride.control.tilt_margins",
+    "railride.control.ziegler_nichols",
+    "railride.files",
+    "railride.fmu.export",
+    "railride.fmu.slave",
+    "railride.gui.access",
+    "railride.gui.alarms",
+    "railride.gui.clients",
+    "railride.gui.commands",
+    "railride.gui.context",
+    "railride.gui.dome",
+    "railride.gui.export",
+    "railride.gui.gateway",
+    "railride.gui.geometry",
+    "railride.gui.monitor",
+    "railride.gui.ride",
+    "railride.gui.serve",
+    "railride.gui.supervisor",
+    "railride.gui.viewer",
+    "railride.motion.limits",
+    "railride.motion.node",
+    "railride.motion.platform",
+    "railride.motion.replay",
+    "railride.motion.safety",
+    "railride.motion.stewart",
+    "railride.motion.washout",
+    "railride.motion.workspace",
+    "railride.realtime.car",
+    "railride.realtime.clock",
+    "railride.realtime.link",
+    "railride.realtime.messages",
+    "railride.realtime.protocol",
+    "railride.realtime.record",
+    "railride.realtime.relay",
+    "railride.realtime.run_control",
+    "railride.realtime.sim_node",
+    "railride.realtime.tcu_node",
+    "railride.scenario.active",
+    "railride.scenario.controllers",
+    "railride.scenario.curving",
+    "railride.scenario.curving_report",
+    "railride.scenario.plots",
+    "railride.scenario.report",
+    "railride.scenario.run",
+    "railride.scenario.schema",
+    "railride.scenario.spectral",
+    "railride.studies.execute",
+    "railride.studies.expand",
+    "railride.studies.metrics",
+    "railride.studies.plots",
+    "railride.studies.schema",
+    "railride.studies.store",
+    "railride.studies.task",
+    "railride.track.frame",
+    "railride.track.geometry",
+    "railride.track.profile",
+    "railride.track.spectra",
+    "railride.track.tables",
+    "railride.vehicles",
+    "railride.vehicles.tilting",
+    "railride.vehicles.two_bogie",
+]
+
+
+def modules(package: str) -> list[str]:
+    root = importlib.import_module(f"railride.{package}")
+    if not hasattr(root, "__path__"):
+        return [root.__name__]
+    return [root.__name__] + [
+        f"{root.__name__}.{info.name}" for info in pkgutil.iter_modules(root.__path__)
+    ]
+
+
+def public_items(module_name: str) -> list[tuple[str, object]]:
+    """The functions and classes defined in the module under public names (as the API page
+    lists them: mkdocs.yml filters out the names that start with an underscore)."""
+    module = importlib.import_module(module_name)
+    return [
+        (f"{module_name}.{attr}", item)
+        for attr, item in vars(module).items()
+        if not attr.startswith("_")
+        and getattr(item, "__module__", "") == module_name
+        and (inspect.isfunction(item) or inspect.isclass(item))
+    ]
+
+
+def missing_sections(item: object) -> list[str]:
+    """What the docstring of ``item`` lacks: "docstring", "Parameters: a, b", "Returns"."""
+    check = Validator(get_doc_object(item))
+    if not check.raw_doc.strip():
+        return ["docstring"]
+    documented = set(check.doc_all_parameters)
+    if inspect.isclass(item):
+        documented |= {
+            n.strip() for names, _, _ in check.doc["Attributes"] for n in names.split(",")
+        }
+    lacking = [p for p in check.signature_parameters if p.lstrip("*") not in documented]
+    found = [f"Parameters: {', '.join(lacking)}"] if lacking else []
+    if check.is_function_or_method and check.method_returns_something and not check.returns:
+        found.append("Returns")
+    return found
+
+
+@functools.cache
+def report(package: str) -> dict[str, list[str]]:
+    return {
+        name: lacks
+        for module_name in modules(package)
+        for name, item in public_items(module_name)
+        if (lacks := missing_sections(item))
+    }
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_public_api_has_parameters_and_returns_sections(package):
+    lacking = {
+        name: lacks
+        for name, lacks in report(package).items()
+        if name.rsplit(".", 1)[0] not in TO_DO
+    }
+    assert lacking == {}, "\n".join(f"{name}: {'; '.join(v)}" for name, v in lacking.items())
+
+
+def test_to_do_lists_only_modules_still_to_do():
+    lacking_modules = {name.rsplit(".", 1)[0] for package in PACKAGES for name in report(package)}
+    done = sorted(set(TO_DO) - lacking_modules)
+    assert done == [], f"complete now: take them off TO_DO: {done}"
+
+
+def test_the_checker_sees_what_is_missing():
+    def bare(speed, length):
+        """No sections."""
+        return speed * length
+
+    def documented(speed, length):
+        """Time to pass.
+
+        Parameters
+        ----------
+        speed : float
+            Speed (m/s).
+        length : float
+            Length (m).
+
+        Returns
+        -------
+        float
+            Time (s).
+        """
+        return length / speed
+
+    def procedure():
+        """Returns nothing, takes nothing: no section needed."""
+
+    assert missing_sections(bare) == ["Parameters: speed, length", "Returns"]
+    assert missing_sections(documented) == []
+    assert missing_sections(procedure) == []
+    assert missing_sections(lambda: 1) == ["docstring"]
