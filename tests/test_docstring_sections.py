@@ -122,11 +122,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.studies.schema",
     "railride.studies.store",
     "railride.studies.task",
-    "railride.track.frame",
-    "railride.track.geometry",
-    "railride.track.profile",
-    "railride.track.spectra",
-    "railride.track.tables",
     "railride.vehicles",
     "railride.vehicles.tilting",
     "railride.vehicles.two_bogie",
@@ -143,16 +138,20 @@ def modules(package: str) -> list[str]:
 
 
 def public_items(module_name: str) -> list[tuple[str, object]]:
-    """The functions and classes defined in the module under public names (as the API page
-    lists them: mkdocs.yml filters out the names that start with an underscore)."""
+    """The functions and classes defined in the module under public names, as the API page
+    lists them (mkdocs.yml filters out the names that start with an underscore); a compiled
+    (numba) function by its Python function."""
     module = importlib.import_module(module_name)
-    return [
-        (f"{module_name}.{attr}", item)
-        for attr, item in vars(module).items()
-        if not attr.startswith("_")
-        and getattr(item, "__module__", "") == module_name
-        and (inspect.isfunction(item) or inspect.isclass(item))
-    ]
+    found = []
+    for attr, item in vars(module).items():
+        item = getattr(item, "py_func", item)
+        if (
+            not attr.startswith("_")
+            and getattr(item, "__module__", "") == module_name
+            and (inspect.isfunction(item) or inspect.isclass(item))
+        ):
+            found.append((f"{module_name}.{attr}", item))
+    return found
 
 
 def missing_sections(item: object) -> list[str]:
@@ -161,6 +160,8 @@ def missing_sections(item: object) -> list[str]:
     if not check.raw_doc.strip():
         return ["docstring"]
     documented = set(check.doc_all_parameters)
+    if getattr(item, "_is_protocol", False):  # typing.Protocol: an interface, never called
+        return []
     if inspect.isclass(item):
         documented |= {
             n.strip() for names, _, _ in check.doc["Attributes"] for n in names.split(",")

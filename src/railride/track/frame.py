@@ -29,9 +29,44 @@ A_T, A_T_RATE, ROLL_RATE, ROLL_ACCEL, YAW_RATE, YAW_ACCEL = range(6)  # rows of 
 def frame_motion(
     v: float, a: float, k: float, k1: float, D: float, D1: float, D2: float, G: float, g: float
 ) -> tuple[float, float, float, float, float, float]:
-    """(a_t (m/s²), da_t/dt (m/s³), ω (rad/s), α (rad/s²), r (rad/s), dr/dt (rad/s²)) at
-    speed ``v``, acceleration ``a``, curvature ``k``, ``k1`` = dκ/ds, cant ``D``, ``D1`` =
-    dD/ds, ``D2`` = d²D/ds², rail spacing ``G`` (m), gravity ``g`` (m/s²); |D| < G."""
+    """Motion of the track-following frame at one point of the line (the module's formulas).
+
+    Parameters
+    ----------
+    v : float
+        Speed along the line (m/s).
+    a : float
+        Acceleration along the line (m/s²).
+    k : float
+        Curvature κ (1/m), positive to the left.
+    k1 : float
+        Curvature rate dκ/ds (1/m²).
+    D : float
+        Cant (m), |D| < G.
+    D1 : float
+        Cant rate dD/ds (m/m).
+    D2 : float
+        Second derivative d²D/ds² (1/m).
+    G : float
+        Rail spacing (m) the cant is measured over.
+    g : float
+        Gravity (m/s²).
+
+    Returns
+    -------
+    tuple of 6 floats
+        a_t (m/s²), da_t/dt (m/s³), roll rate ω (rad/s), roll acceleration α (rad/s²),
+        yaw rate r (rad/s), yaw acceleration dr/dt (rad/s²); the rows `A_T` … `YAW_ACCEL`.
+        With |D| > G the first four are NaN (no cant angle): the callers check D first.
+
+    Examples
+    --------
+    On a 1000 m curve with no cant at 30 m/s, a_t = v²κ = 0.9 m/s² and r = v·κ:
+
+    >>> a_t, _, _, _, r, _ = frame_motion(30.0, 0.0, 1e-3, 0.0, 0.0, 0.0, 0.0, 1.5, 9.81)
+    >>> round(a_t, 6), round(r, 6)
+    (0.9, 0.03)
+    """
     phi = math.asin(D / G)
     c, sn = math.cos(phi), math.sin(phi)
     p1 = D1 / (G * c)
@@ -69,9 +104,36 @@ def frame_motion_along(
     G: float,
     g: float,
 ) -> np.ndarray:
-    """`frame_motion` at constant speed ``v`` for line values along a record (1-D arrays,
-    or scalars for constant ones): (6, n), rows `A_T`, `A_T_RATE`, `ROLL_RATE`,
-    `ROLL_ACCEL`, `YAW_RATE`, `YAW_ACCEL`."""
+    """`frame_motion` at constant speed along a record (a = 0).
+
+    Parameters
+    ----------
+    v : float
+        Speed (m/s).
+    k, k1, D, D1, D2 : array_like, shape (n,) or scalars
+        Curvature (1/m), dκ/ds (1/m²), cant (m), dD/ds (m/m) and d²D/ds² (1/m) at the n
+        points of the record; a scalar stands for a constant value (they broadcast).
+    G : float
+        Rail spacing (m).
+    g : float
+        Gravity (m/s²).
+
+    Returns
+    -------
+    ndarray, shape (6, n)
+        Rows `A_T` (m/s²), `A_T_RATE` (m/s³), `ROLL_RATE` (rad/s), `ROLL_ACCEL` (rad/s²),
+        `YAW_RATE` (rad/s), `YAW_ACCEL` (rad/s²).
+
+    Examples
+    --------
+    Cant D = 0.15 m over G = 1.5 m balances v²κ·cos φ_t = g·sin φ_t:
+
+    >>> import numpy as np
+    >>> k = 9.81 * 0.1 / np.sqrt(1 - 0.1**2) / 30.0**2
+    >>> out = frame_motion_along(30.0, [0.0, k], 0.0, [0.0, 0.15], 0.0, 0.0, 1.5, 9.81)
+    >>> out.shape, bool(abs(out[A_T, 1]) < 1e-12)
+    ((6, 2), True)
+    """
     kk, kk1, dd, dd1, dd2 = (
         np.ascontiguousarray(x, dtype=float).ravel()
         for x in np.broadcast_arrays(*(np.atleast_1d(x) for x in (k, k1, D, D1, D2)))

@@ -61,8 +61,26 @@ _GL_U, _GL_W = np.polynomial.legendre.leggauss(8)
 
 @dataclass(frozen=True)
 class Element:
-    """One alignment element: its kind, length (m), and curvature (1/m) and cant (m) at
-    both ends, signed by the conventions of this module. ``name`` names it in errors."""
+    """One alignment element, signed by the conventions of this module.
+
+    Attributes
+    ----------
+    kind : {"straight", "arc", "clothoid", "bloss"}
+        Shape of the change of curvature and cant along the element (`SHAPES`).
+    length : float
+        Length along the centreline (m), > 0 (checked by `Line`).
+    curvature_start, curvature_end : float
+        Curvature κ at the two ends (1/m), positive to the left.
+    cant_start, cant_end : float
+        Cant D at the two ends (m), positive with the right rail higher.
+    name : str
+        Names the element in errors.
+
+    Examples
+    --------
+    >>> straight(100.0)
+    Element(kind='straight', length=100.0, curvature_start=0.0, curvature_end=0.0, cant_start=0.0, cant_end=0.0, name='straight')
+    """
 
     kind: str
     length: float
@@ -74,7 +92,25 @@ class Element:
 
 
 def straight(length: float, name: str = "straight") -> Element:
-    """A straight of ``length`` m without cant."""
+    """A straight without cant.
+
+    Parameters
+    ----------
+    length : float
+        Length (m).
+    name : str, default "straight"
+        Names the element in errors.
+
+    Returns
+    -------
+    Element
+        Kind "straight", zero curvature and cant.
+
+    Examples
+    --------
+    >>> straight(250.0).length
+    250.0
+    """
     return Element("straight", length, name=name)
 
 
@@ -128,14 +164,68 @@ def transition(
     cant_end: float,
     name: str = "transition",
 ) -> Element:
-    """A clothoid or Bloss transition between signed curvatures (1/m) and cants (m)."""
+    """A clothoid or Bloss transition between signed curvatures and cants.
+
+    Parameters
+    ----------
+    kind : {"clothoid", "bloss"}
+        Curvature and cant linear in s (clothoid) or the Bloss cubic 3ξ² − 2ξ³.
+    length : float
+        Length (m).
+    curvature_start, curvature_end : float
+        Signed curvature at the ends (1/m), positive to the left.
+    cant_start, cant_end : float
+        Signed cant at the ends (m), positive with the right rail higher.
+    name : str, default "transition"
+        Names the element in errors.
+
+    Returns
+    -------
+    Element
+        The transition.
+
+    Raises
+    ------
+    InputError
+        A ``kind`` other than "clothoid" or "bloss", naming ``name``.
+
+    Examples
+    --------
+    >>> transition("spiral", 50.0, 0.0, 1 / 400, 0.0, 0.09)
+    Traceback (most recent call last):
+    railride.errors.InputError: transition: unknown transition 'spiral'; expected one of ('clothoid', 'bloss')
+    """
     if kind not in TRANSITIONS:
         raise InputError(f"unknown transition {kind!r}; expected one of {TRANSITIONS}", key=name)
     return Element(kind, length, curvature_start, curvature_end, cant_start, cant_end, name=name)
 
 
 def direction_sign(direction: str, where: str, key: str) -> float:
-    """+1 for "left", −1 for "right"; anything else is an InputError naming ``where.key``."""
+    """The sign of curvature and cant of a curve turning ``direction``.
+
+    Parameters
+    ----------
+    direction : str
+        "left" or "right".
+    where, key : str
+        Where the direction was read (an element, a curve) and its field: the error names
+        ``where.key``.
+
+    Returns
+    -------
+    float
+        +1.0 for "left", −1.0 for "right".
+
+    Raises
+    ------
+    InputError
+        Any other direction.
+
+    Examples
+    --------
+    >>> direction_sign("right", "curve 3", "direction")
+    -1.0
+    """
     if direction == "left":
         return 1.0
     if direction == "right":
@@ -146,7 +236,37 @@ def direction_sign(direction: str, where: str, key: str) -> float:
 
 
 class TrackState(NamedTuple):
-    """Line quantities at an array of s (see :meth:`Line.evaluate`)."""
+    """Line quantities at an array of s, each an ndarray of the shape of s (`Line.evaluate`).
+
+    Attributes
+    ----------
+    curvature : ndarray
+        Curvature κ (1/m), positive to the left.
+    curvature_rate : ndarray
+        dκ/ds (1/m²).
+    cant : ndarray
+        Cant D (m), positive with the right rail higher.
+    cant_rate : ndarray
+        dD/ds (m/m).
+    cant_angle : ndarray
+        φ = asin(D/G) (rad).
+    heading : ndarray
+        Heading ψ (rad), anticlockwise from x seen from above.
+    gradient : ndarray
+        Gradient i = dz/ds (m/m), positive rising.
+    cant_rate2 : ndarray
+        d²D/ds² (1/m).
+
+    Examples
+    --------
+    Halfway along a 50 m clothoid to a 400 m radius with 90 mm cant:
+
+    >>> line = Line([straight(100.0), transition("clothoid", 50.0, 0.0, 1 / 400, 0.0, 0.09),
+    ...              arc(200.0, 400.0, "left", 0.09)])
+    >>> state = line.evaluate([125.0])
+    >>> state.curvature_rate.tolist(), state.cant_rate.tolist(), state.heading.tolist()
+    ([5e-05], [0.0018], [0.015625])
+    """
 
     curvature: np.ndarray  # 1/m
     curvature_rate: np.ndarray  # dκ/ds, 1/m²
@@ -160,8 +280,28 @@ class TrackState(NamedTuple):
 
 @dataclass(frozen=True)
 class Curve:
-    """A curve of the line found from its elements: posts in m of s, radius (m, unsigned),
-    direction and largest unsigned cant (m)."""
+    """A curve of the line found from its elements (`Line.curves`).
+
+    Attributes
+    ----------
+    btc, bcc, ecc, etc : float
+        Distances s (m) of the beginning of the first transition, of the circular curve, its
+        end and the end of the last transition; bcc = ecc = btc on a curve without an arc.
+    radius : float
+        Smallest radius of its arcs (m, unsigned); of its transitions when it has no arc.
+    direction : {"left", "right"}
+        Which way it turns.
+    cant : float
+        Largest cant along it (m, unsigned).
+
+    Examples
+    --------
+    >>> line = Line([straight(100.0), transition("clothoid", 50.0, 0.0, 1 / 400, 0.0, 0.09),
+    ...              arc(200.0, 400.0, "left", 0.09),
+    ...              transition("bloss", 50.0, 1 / 400, 0.0, 0.09, 0.0), straight(100.0)])
+    >>> line.curves()
+    [Curve(btc=100.0, bcc=150.0, ecc=350.0, etc=400.0, radius=400.0, direction='left', cant=0.09)]
+    """
 
     btc: float
     bcc: float

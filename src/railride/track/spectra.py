@@ -85,9 +85,41 @@ _VERIFIED = {
 
 @dataclass(frozen=True)
 class Spectrum:
-    """One irregularity spectrum: ``family`` ("fra"/"german"), ``level`` (FRA class "1"–"6"
-    or "low"/"high"), ``component`` (see module doc). ``band`` is its validity (λ_min,
-    λ_max) in m; ``verified`` says whether the formula and constants were confirmed."""
+    """One irregularity spectrum, a one-sided PSD of the spatial angular frequency.
+
+    Build it with `spectrum`, which checks the names.
+
+    Attributes
+    ----------
+    family : {"fra", "german"}
+        FRA track classes or the German (ERRI B176) spectra.
+    level : str
+        FRA class "1" (worst) to "6" (best), or German "low" / "high".
+    component : {"vertical", "alignment", "cross_level", "gauge"}
+        The two-rail quantity (module docstring for the signs).
+    band : tuple of 2 floats
+        Its validity (λ_min, λ_max) in m (`FRA_BAND`, `GERMAN_BAND`).
+    verified : bool
+        Whether formula and constants were confirmed in a source (module docstring).
+    label : str
+        Readable name ("FRA class 4 vertical").
+
+    References
+    ----------
+    ORE B176, RP 1: *Bogies with steered or steering wheelsets*, Utrecht, 1989 (the German
+    spectra). FRA spectra as coded in pirao/compare_FRA_irregularities, ``FRA_class.py``.
+
+    Examples
+    --------
+    FRA class 4 vertical at Ω = 1 rad/m: 1e-4·k·A_v·Ω_c² / (Ω²(Ω² + Ω_c²)), k = 0.25,
+    A_v = 0.5376 cm²·rad/m, Ω_c = 0.8245 rad/m:
+
+    >>> s = Spectrum("fra", "4", "vertical")
+    >>> s.label, s.band, s.verified
+    ('FRA class 4 vertical', (1.524, 304.8), True)
+    >>> round(float(s.psd(1.0)[()]) / (1e-4 * 0.25 * 0.5376 * 0.8245**2 / (1 + 0.8245**2)), 12)
+    1.0
+    """
 
     family: str
     level: str

@@ -16,7 +16,32 @@ from railride.errors import InputError
 
 
 def read_rows(path: str | Path) -> list[dict[str, str]]:
-    """Rows of a CSV file as dicts keyed by the stripped header names."""
+    """Rows of a CSV file as dicts keyed by the stripped header names.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file (UTF-8): a header row, then rows of as many fields.
+
+    Returns
+    -------
+    list of dict of str to str
+        One dict per data row, values stripped, in file order.
+
+    Raises
+    ------
+    InputError
+        The file cannot be read, has no header, or a row has another number of fields
+        (naming the file and the row).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "curves.csv"
+    >>> _ = path.write_text("# curves\\nbtc_km, radius_m\\n1.2, 800\\n\\n3.4, 1200\\n")
+    >>> read_rows(path)
+    [{'btc_km': '1.2', 'radius_m': '800'}, {'btc_km': '3.4', 'radius_m': '1200'}]
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -40,7 +65,35 @@ def read_rows(path: str | Path) -> list[dict[str, str]]:
 def numeric_columns(
     path: str | Path, rows: list[dict[str, str]], names: Iterable[str]
 ) -> dict[str, np.ndarray]:
-    """The named columns of ``rows`` as float arrays (InputError naming row and column)."""
+    """The named columns of ``rows`` as float arrays.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file the rows came from, for error messages.
+    rows : list of dict of str to str
+        Rows as `read_rows` returns them.
+    names : iterable of str
+        The columns to convert; each must be in every row.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (len(rows),)
+        The values of each named column, in the unit its name carries.
+
+    Raises
+    ------
+    InputError
+        A value that is not a number, naming the file, the row and the column.
+
+    Examples
+    --------
+    >>> numeric_columns("curves.csv", [{"radius_m": "800"}, {"radius_m": "1200"}], ["radius_m"])
+    {'radius_m': array([ 800., 1200.])}
+    >>> numeric_columns("curves.csv", [{"radius_m": "tight"}], ["radius_m"])
+    Traceback (most recent call last):
+    railride.errors.InputError: curves.csv: row 1.radius_m: expected a number, got 'tight'
+    """
     out = {}
     for name in names:
         values = []
