@@ -20,7 +20,35 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Actuators:
-    """Limits shared by all actuators: force (N), bandwidth (Hz), stroke (m, ± from static)."""
+    """Limits shared by all actuators.
+
+    Parameters
+    ----------
+    force_limit : float
+        Largest force magnitude (N), > 0.
+    bandwidth_hz : float
+        Corner frequency f_b of the first-order lag (Hz), > 0.
+    stroke_limit : float
+        End of travel (m, ± from the static position), > 0.
+
+    Raises
+    ------
+    ValueError
+        A limit that is not > 0.
+
+    Examples
+    --------
+    Commands of 3 kN and −1 kN with the strokes at +0.03 m and +0.05 m (limit 0.04 m): the
+    first saturates at 2 kN, the second pushes back towards the centre and passes.
+
+    >>> import numpy as np
+    >>> a = Actuators(force_limit=2000.0, bandwidth_hz=10.0, stroke_limit=0.04)
+    >>> round(a.time_constant, 6)
+    0.015915
+    >>> applied, saturated, cut = a.limit(np.array([3000.0, -1000.0]), np.array([0.03, 0.05]))
+    >>> applied.tolist(), saturated.tolist(), cut.tolist()
+    ([2000.0, -1000.0], [True, False], [False, False])
+    """
 
     force_limit: float
     bandwidth_hz: float

@@ -29,10 +29,21 @@ from railride.jit import njit
 
 @dataclass(frozen=True)
 class AffineLaw:
-    """A controller that is linear but for the clip of its output: ``form`` (c' = Ac c +
-    Bc m, u = Cc c + Dc m), anti-windup gain ``Ec``, initial state c[0] = ``P0`` m[0],
-    output limit ``limit`` (±, command units; inf for none), and whether its ``step``
-    returns the clipped output."""
+    """A controller that is linear but for the clip of its output (module docstring).
+
+    Attributes
+    ----------
+    form : LinearForm
+        c' = Ac c + Bc m, u = Cc c + Dc m, on the n_c measurements it reads.
+    Ec : ndarray, shape (n_s, n_u)
+        Anti-windup gain on u_l − u into the controller state.
+    P0 : ndarray, shape (n_s, n_c)
+        Initial state c[0] = P0 m[0] (e.g. a PID's previous error).
+    limit : float
+        Output limit (±, command units: N); inf for none.
+    returns_limited : bool
+        Whether the controller's ``step`` returns the clipped output u_l (else u).
+    """
 
     form: LinearForm
     Ec: np.ndarray
@@ -52,10 +63,39 @@ def run_affine(
     stroke_limit: float,
     force_limit: float,
 ):
-    """The compiled loop (module doc). ``u`` (n_inputs, n_t) is written with the applied
-    commands in place; ``measured``: plant output rows the loop reads (controller's, then
-    the strokes); ``noise`` (n_t, len(measured)). Returns (outputs (n_outputs, n_t),
-    demands, saturated, cut (each n_t, n_commands))."""
+    """The compiled loop (module docstring) over a whole record.
+
+    Parameters
+    ----------
+    discrete : DiscreteModel
+        The exact discrete plant.
+    law : AffineLaw
+        The controller.
+    u : ndarray, shape (n_inputs, n_t)
+        The plant's inputs: the track's given, the ``commanded`` columns written in place
+        with the applied forces (N).
+    measured : ndarray of int, shape (n_c + n_commands,)
+        Output rows the loop reads: the controller's n_c, then the actuator strokes (m).
+    commanded : ndarray of int, shape (n_commands,)
+        The input columns of the actuator forces.
+    xi0 : ndarray, shape (n_states,)
+        Initial shifted state ξ[0].
+    noise : ndarray, shape (n_t, n_c + n_commands)
+        Sensor noise added to the readings, in their units.
+    stroke_limit : float
+        Actuator end of travel (m, ±).
+    force_limit : float
+        Actuator force limit (N).
+
+    Returns
+    -------
+    outputs : ndarray, shape (n_outputs, n_t)
+        All the plant's outputs.
+    demanded : ndarray, shape (n_t, n_commands)
+        What the controller asked for (N).
+    saturated, cut : ndarray of bool, shape (n_t, n_commands)
+        Where the force limit acted, and where the end-of-stroke cut did.
+    """
     with single_thread():
         return _run(discrete, law, u, measured, commanded, xi0, noise, stroke_limit, force_limit)
 

@@ -43,14 +43,52 @@ def run_closed_loop(
     """Drive ``sim`` over a record with ``controller`` in the loop, from rest on the rails
     where the record starts.
 
-    ``u_track`` (n_inputs, n_t): the exogenous inputs (rails), with zeros where the
-    controller's commands go; ``measured``: indices of the plant outputs the controller
-    reads; ``commanded``: indices of the plant inputs it sets. Returns the outputs
-    (n_outputs, n_t) and the commands (n_commands, n_t).
-
     A controller with ``run_compiled(discrete, u, measured, commanded, ξ0)`` (e.g.
     `railride.control.suspension.ActiveSuspension`) may run the whole record in one
     compiled loop with the same arithmetic; ``compiled=False`` always steps it here.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The discrete plant; it is reset to the equilibrium on the first rail inputs.
+    controller : Controller
+        Reads ``measured`` outputs of the previous step, sets the ``commanded`` inputs.
+    u_track : ndarray, shape (n_inputs, n_t)
+        The exogenous inputs (rails: m, m/s), zeros where the commands go.
+    measured : ndarray of int, shape (n_measured,)
+        Rows of the plant's outputs the controller reads, in its order.
+    commanded : ndarray of int, shape (n_commands,)
+        Columns of the plant's inputs it sets (actuator forces, N).
+    compiled : bool, default True
+        Let a controller with ``run_compiled`` run the record in one compiled loop.
+
+    Returns
+    -------
+    outputs : ndarray, shape (n_outputs, n_t)
+        The plant's outputs at each step, in each output's unit.
+    commands : ndarray, shape (n_commands, n_t)
+        The commands applied (as limited by the controller).
+
+    Examples
+    --------
+    A controller that commands nothing leaves the car at rest on level rails:
+
+    >>> import numpy as np
+    >>> from railride.vehicles import load
+    >>> from railride.model.assembly import assemble
+    >>> from railride.model.outputs import Output
+    >>> from railride.engine import Simulation, discretize, state_space
+    >>> system = state_space(assemble(load("seed-001").description),
+    ...                      [Output("a", "acceleration", "car_body")])
+    >>> commanded = system.columns("f")
+    >>> class Passive:
+    ...     measurements, commands = ("a",), tuple(system.inputs[i] for i in commanded)
+    ...     def reset(self): pass
+    ...     def step(self, measured, dt): return np.zeros(len(commanded))
+    >>> y, f = run_closed_loop(Simulation(discretize(system, 1e-3)), Passive(),
+    ...                        np.zeros((len(system.inputs), 5)), np.array([0]), commanded)
+    >>> y.shape, f.shape, float(np.abs(y).max())
+    ((1, 5), (4, 5), 0.0)
     """
     n_t = u_track.shape[1]
     u = np.array(u_track, dtype=float)

@@ -25,7 +25,25 @@ MARGINAL = 1e-9  # |μ| up to 1 + this is marginal, not unstable (a growth of 1e
 
 @dataclass(frozen=True)
 class LinearForm:
-    """c' = Ac c + Bc m;  u = Cc c + Dc m."""
+    """A linear controller c' = Ac c + Bc m;  u = Cc c + Dc m (one step: c' = c[k+1]).
+
+    Attributes
+    ----------
+    Ac : ndarray, shape (n_c, n_c)
+        Transition of the controller state c (n_c may be 0).
+    Bc : ndarray, shape (n_c, n_m)
+        Measurements m into the state.
+    Cc : ndarray, shape (n_u, n_c)
+        State into the commands u.
+    Dc : ndarray, shape (n_u, n_m)
+        Direct gain from measurements to commands (command units per measured unit).
+
+    Examples
+    --------
+    >>> form = LinearForm.static([[-2.0]])
+    >>> form.Ac.shape, form.Dc.tolist()
+    ((0, 0), [[-2.0]])
+    """
 
     Ac: np.ndarray
     Bc: np.ndarray
@@ -52,7 +70,25 @@ class LinearForm:
 
 @dataclass(frozen=True)
 class LoopStability:
-    """Eigenvalues of the closed loop; the one of largest modulus and its continuous rate."""
+    """Eigenvalues of the closed loop; the one of largest modulus and its continuous rate.
+
+    Attributes
+    ----------
+    eigenvalues : ndarray of complex, shape (n_loop,)
+        Eigenvalues μ of the loop's transition matrix (`closed_loop`).
+    dt : float
+        Step (s), for the continuous rate s = ln(μ)/dt.
+    marginal, worst, radius, stable
+        Properties: how many |μ| = 1 to rounding, the largest other μ, its modulus, and
+        whether every |μ| ≤ 1 + `MARGINAL`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> loop = LoopStability(np.array([0.5, 1.0, -0.9 + 0.1j]), 1e-3)
+    >>> loop.stable, loop.marginal, loop.worst
+    (True, 1, (-0.9+0.1j))
+    """
 
     eigenvalues: np.ndarray
     dt: float
@@ -91,7 +127,34 @@ class LoopStability:
 def loop_matrix(Phi, Gamma, C, D, form: LinearForm) -> np.ndarray:
     """The closed-loop transition matrix of the plant (Φ, Γ, C, D) and ``form`` (module doc).
 
-    Γ: the plant's command columns; C, D: all its output rows (``form`` selects).
+    Parameters
+    ----------
+    Phi : ndarray, shape (n, n)
+        The plant's state transition.
+    Gamma : ndarray, shape (n, n_u)
+        Its command columns only.
+    C : ndarray, shape (n_y, n)
+        The output rows the controller reads.
+    D : ndarray, shape (n_y, n_u)
+        Their feedthrough from the commands.
+    form : LinearForm
+        The controller, reading those n_y rows (n_m = n_y).
+
+    Returns
+    -------
+    ndarray, shape (n + n_c + n_y, n + n_c + n_y)
+        Transition of the loop state [ξ, c, m].
+
+    Examples
+    --------
+    ξ' = 0.9 ξ + 0.1 u under u = −2 m, m' = ξ: the loop [[0.9, −0.2], [1, 0]] has
+    eigenvalues with μ² − 0.9 μ + 0.2 = 0, μ = 0.4 and 0.5.
+
+    >>> import numpy as np
+    >>> M = loop_matrix(np.array([[0.9]]), np.array([[0.1]]), np.array([[1.0]]),
+    ...                 np.array([[0.0]]), LinearForm.static([[-2.0]]))
+    >>> M.tolist(), sorted(np.linalg.eigvals(M).round(12).tolist())
+    ([[0.9, -0.2], [1.0, 0.0]], [0.4, 0.5])
     """
     n, nc = Phi.shape[0], form.Ac.shape[0]
     top = np.hstack([Phi, Gamma @ form.Cc, Gamma @ form.Dc])
@@ -101,9 +164,23 @@ def loop_matrix(Phi, Gamma, C, D, form: LinearForm) -> np.ndarray:
 
 
 def closed_loop(d, commands: np.ndarray, form: LinearForm) -> np.ndarray:
-    """The transition matrix of the discrete plant ``d`` (`DiscreteModel`) closed by ``form``,
-    which sets the input columns ``commands`` and reads all of ``d``'s output rows
-    (`LinearForm.reading`); its first states are the plant's ξ."""
+    """The transition matrix of the discrete plant ``d`` closed by ``form``.
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The plant.
+    commands : ndarray of int, shape (n_u,)
+        The input columns the controller sets.
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows (`LinearForm.reading`); only the
+        rows it reads get a memory in the loop.
+
+    Returns
+    -------
+    ndarray, shape (n_loop, n_loop)
+        `loop_matrix` of the loop; its first ``d.n_states`` states are the plant's ξ.
+    """
     measured = np.flatnonzero(np.any(form.Bc != 0, axis=0) | np.any(form.Dc != 0, axis=0))
     # only the rows the controller reads need a memory: keep the loop small
     reduced = LinearForm(form.Ac, form.Bc[:, measured], form.Cc, form.Dc[:, measured])
@@ -112,5 +189,20 @@ def closed_loop(d, commands: np.ndarray, form: LinearForm) -> np.ndarray:
 
 
 def loop_stability(d, commands: np.ndarray, form: LinearForm) -> LoopStability:
-    """Eigenvalues of the discrete plant ``d`` closed by ``form`` (`closed_loop`)."""
+    """Eigenvalues of the discrete plant ``d`` closed by ``form`` (`closed_loop`).
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The plant.
+    commands : ndarray of int, shape (n_u,)
+        The input columns the controller sets.
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows.
+
+    Returns
+    -------
+    LoopStability
+        The loop's eigenvalues at step ``d.dt``.
+    """
     return LoopStability(np.linalg.eigvals(closed_loop(d, commands, form)), d.dt)

@@ -30,7 +30,19 @@ from railride.control.linear import LinearForm
 
 @dataclass(frozen=True)
 class LQRDesign:
-    """Gain K (u = −K x), Riccati solution P, the discrete weights, closed-loop eigenvalues."""
+    """An LQR design (`design`).
+
+    Attributes
+    ----------
+    K : ndarray, shape (m, n)
+        State feedback gain, u = −K x (command units per state unit).
+    P : ndarray, shape (n, n)
+        Solution of the discrete Riccati equation.
+    Q, R, N : ndarray, shapes (n, n), (m, m), (n, m)
+        The sampled weights Q_d, R_d, N_d (`sampled_cost`).
+    eigenvalues : ndarray of complex, shape (n,)
+        Eigenvalues of Φ − Γ K, the nominal closed loop.
+    """
 
     K: np.ndarray
     P: np.ndarray
@@ -42,7 +54,48 @@ class LQRDesign:
 
 def sampled_cost(A, B, Q, R, N, dt) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact weights (Q_d, R_d, N_d) of ``∫₀^dt [x; u]ᵀ [[Q, N], [Nᵀ, R]] [x; u] dτ`` for
-    ẋ = A x + B u, u held (Van Loan's block exponential)."""
+    ẋ = A x + B u, u held over the step (Van Loan's block exponential).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        System matrix.
+    B : ndarray, shape (n, m)
+        Input matrix of the held commands.
+    Q : ndarray, shape (n, n)
+        State weight of the continuous cost.
+    R : ndarray, shape (m, m)
+        Command weight.
+    N : ndarray, shape (n, m)
+        Cross weight.
+    dt : float
+        Step (s).
+
+    Returns
+    -------
+    Qd : ndarray, shape (n, n)
+        Sampled state weight (symmetric).
+    Rd : ndarray, shape (m, m)
+        Sampled command weight.
+    Nd : ndarray, shape (n, m)
+        Sampled cross weight: non-zero even for N = 0, since u acts during the step.
+
+    References
+    ----------
+    C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE
+    Transactions on Automatic Control 23(3), 395–404, 1978.
+
+    Examples
+    --------
+    ẋ = u: x(τ) = x + u τ, so ∫₀^dt (x + uτ)² + u² dτ has Q_d = dt, N_d = dt²/2 and
+    R_d = dt + dt³/3:
+
+    >>> import numpy as np
+    >>> one, zero = np.ones((1, 1)), np.zeros((1, 1))
+    >>> Qd, Rd, Nd = sampled_cost(zero, one, one, one, zero, 0.1)
+    >>> np.round([Qd[0, 0], Rd[0, 0], Nd[0, 0]], 12).tolist()
+    [0.1, 0.100333333333, 0.005]
+    """
     n, m = B.shape
     F = np.zeros((n + m, n + m))
     F[:n, :n], F[:n, n:] = A, B
@@ -116,7 +169,33 @@ def design(A, B, C, D, W, R, dt, Phi=None, Gamma=None) -> LQRDesign:
 
 
 class LQR:
-    """Full-state feedback with one-step prediction (module doc)."""
+    """Full-state feedback with one-step prediction (module docstring).
+
+    Parameters
+    ----------
+    design : LQRDesign
+        The gain K.
+    Phi : ndarray, shape (n, n)
+        The plant's exact transition, for the prediction.
+    Gamma : ndarray, shape (n, m)
+        Its command columns.
+    states : sequence of str
+        The names of the n plant states it measures (its ``measurements``).
+    commands : sequence of str
+        The names of the m inputs it sets.
+    limit : float, default inf
+        The actuators' force limit (N): the prediction uses the clipped previous command.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> result = design(A, B, np.array([[1.0, 0.0]]), np.zeros((1, 1)), 1.0, 1.0, 1e-3)
+    >>> Phi, Gamma = np.eye(2) + A * 1e-3, B * 1e-3
+    >>> lqr = LQR(result, Phi, Gamma, ("x", "v"), ("u",))
+    >>> lqr.step(np.zeros(2), 1e-3).tolist()  # at rest: no command
+    [0.0]
+    """
 
     def __init__(self, design: LQRDesign, Phi, Gamma, states, commands, limit: float = np.inf):
         self.design, self.Phi, self.Gamma = design, Phi, Gamma

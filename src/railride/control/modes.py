@@ -30,7 +30,31 @@ def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def poles(s: np.ndarray, max_hz: float) -> list[dict]:
-    """The oscillatory poles (Im s > 0) below ``max_hz``, by frequency: Hz and ζ."""
+    """The oscillatory poles (Im s > 0) below ``max_hz``, by frequency.
+
+    Parameters
+    ----------
+    s : ndarray of complex, shape (n,)
+        Continuous rates s = ln(μ)/dt (1/s).
+    max_hz : float
+        Highest natural frequency |s|/2π kept (Hz).
+
+    Returns
+    -------
+    list of dict
+        Per pole, ascending in frequency: "hz" (|s|/2π, Hz) and "damping_ratio"
+        (ζ = −Re s/|s|).
+
+    Examples
+    --------
+    A 1 Hz pole at ζ = 0.1, its conjugate, a real pole and a 200 Hz pole:
+
+    >>> import numpy as np
+    >>> w = 2 * np.pi
+    >>> s = np.array([w * (-0.1 + 1j * 0.99**0.5), w * (-0.1 - 1j * 0.99**0.5), -5.0, 400j * np.pi])
+    >>> [{k: round(v, 9) for k, v in p.items()} for p in poles(s, 100.0)]
+    [{'hz': 1.0, 'damping_ratio': 0.1}]
+    """
     s = s[(s.imag > 0) & (np.abs(s) <= 2 * np.pi * max_hz)]
     return [
         {"hz": float(abs(x) / (2 * np.pi)), "damping_ratio": float(-x.real / abs(x))}
@@ -39,9 +63,33 @@ def poles(s: np.ndarray, max_hz: float) -> list[dict]:
 
 
 def compare(passive_model, d, commands: np.ndarray, form: LinearForm) -> dict:
-    """The closed loop's oscillatory poles below `POLES_HZ` and the least damped of them, and
-    per passive mode below `BODY_MODES_HZ`: its frequency (Hz) and ζ, the matching
-    closed-loop mode's, their MAC, and whether the closed loop is less damped."""
+    """The closed loop's modes beside the passive vehicle's (module docstring).
+
+    Parameters
+    ----------
+    passive_model : LinearModel
+        The passive vehicle (dampers in place, no actuator force).
+    d : DiscreteModel
+        The discrete plant with the actuators.
+    commands : ndarray of int, shape (n_u,)
+        The input columns the controller sets.
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows.
+
+    Returns
+    -------
+    dict
+        "poles": the closed loop's oscillatory poles below `POLES_HZ` (`poles`);
+        "least_damped": the one of smallest ζ (None if none); "versus_passive": per passive
+        mode below `BODY_MODES_HZ`, a dict of "mode" (label), "passive_hz",
+        "passive_damping_ratio", "closed_loop_hz" and "closed_loop_damping_ratio" (None
+        when no closed-loop mode has MAC ≥ `MAC_MIN`), "mac" and "less_damped".
+
+    References
+    ----------
+    R. J. Allemang and D. L. Brown, "A correlation coefficient for modal vector analysis",
+    Proceedings of the 1st International Modal Analysis Conference, 110–116, 1982 (MAC).
+    """
     n = passive_model.ndof
     mu, vectors = np.linalg.eig(closed_loop(d, commands, form))
     keep = (mu.imag >= 0) & ~((mu.imag == 0) & (mu.real <= 0)) & (np.abs(mu) > 0)
@@ -95,7 +143,27 @@ def compare(passive_model, d, commands: np.ndarray, form: LinearForm) -> dict:
 
 
 def warnings(name: str, rows: list[dict]) -> list[str]:
-    """One line per closed-loop mode less damped than the passive one."""
+    """One line per closed-loop mode less damped than the passive one.
+
+    Parameters
+    ----------
+    name : str
+        The controller's name, starting each line.
+    rows : list of dict
+        The "versus_passive" rows of `compare`.
+
+    Returns
+    -------
+    list of str
+        A warning per row with "less_damped" true.
+
+    Examples
+    --------
+    >>> row = {"mode": "car body bounce", "closed_loop_hz": 1.1, "closed_loop_damping_ratio": 0.05,
+    ...        "passive_hz": 1.0, "passive_damping_ratio": 0.2, "mac": 0.98, "less_damped": True}
+    >>> print(warnings("skyhook", [row])[0])
+    skyhook: the closed-loop car body bounce mode (1.1 Hz) has ζ = 0.050, less than passive (1 Hz, ζ = 0.200, MAC 0.98): it rings longer than on the passive vehicle
+    """
     return [
         f"{name}: the closed-loop {r['mode']} mode ({r['closed_loop_hz']:.3g} Hz) has "
         f"ζ = {r['closed_loop_damping_ratio']:.3f}, less than passive "

@@ -47,7 +47,33 @@ QUANTITY = {
 
 @dataclass(frozen=True)
 class Plant:
-    """The discrete plant with named output rows and the command inputs' columns."""
+    """The discrete plant with named output rows and the command inputs' columns.
+
+    Attributes
+    ----------
+    discrete : DiscreteModel
+        The exact discrete plant, actuator lags (and Padé delays) included.
+    outputs : tuple of str
+        Names of its output rows, in order (module docstring).
+    actuators : tuple of str
+        The actuator names.
+    commands : ndarray of int, shape (n_actuators,)
+        Input columns of the force commands (N).
+    n_recorded : int
+        How many of the first rows are the scenario's channels.
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> from railride.model.assembly import assemble
+    >>> from railride.model.outputs import Output
+    >>> model = assemble(load("seed-001").description)
+    >>> plant = build_plant(model, [Output("a", "acceleration", "car_body")], 10.0, 1e-3)
+    >>> plant.outputs[0], plant.commands.tolist(), plant.rows(["a_acceleration"]).tolist()
+    ('a_acceleration', [16, 17, 18, 19], [0])
+    >>> plant.signal("stroke")[:2]
+    ('stroke:actuator_1_left', 'stroke:actuator_1_right')
+    """
 
     discrete: DiscreteModel
     outputs: tuple[str, ...]
@@ -75,8 +101,32 @@ def build_plant(
     dt: float,
     delay: float | None = None,
 ) -> Plant:
-    """The exact discrete plant at step ``dt`` (s) with actuator lags of ``bandwidth_hz`` and,
-    if ``delay`` (s) is given, a total loop delay of ``delay`` (module doc)."""
+    """The exact discrete plant with actuator lags and, if given, the loop delay.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle, with actuators on the car body.
+    recorded : list of Output
+        The scenario's output channels (the first rows).
+    bandwidth_hz : float
+        Actuator corner frequency f_b (Hz), τ = 1/(2π f_b).
+    dt : float
+        Time step (s).
+    delay : float, optional
+        Sensor + computation delay L (s), ≥ 1.5 dt (module docstring); none if omitted.
+
+    Returns
+    -------
+    Plant
+        The plant at step ``dt``.
+
+    Raises
+    ------
+    ValueError
+        A model without actuators or with one not on the car body, a bandwidth not > 0,
+        or a delay below 1.5 dt.
+    """
     if not model.actuators:
         raise ValueError(f"the model {model.name!r} has no actuators")
     if not bandwidth_hz > 0:
@@ -108,9 +158,39 @@ def build_plant(
 
 
 def pade(delay: float, order: int = PADE_ORDER):
-    """State space (a, b, c, d) of the [order/order] Padé approximant of e^(−s·delay): the
-    companion form in the time t/delay (entries of order 1/delay, states of the input's
-    size, so that the Riccati solver of the LQR stays well conditioned)."""
+    """State space of the [order/order] Padé approximant of e^(−s·delay).
+
+    The companion form in the time t/delay: entries of order 1/delay, states of the
+    input's size, so that the Riccati solver of the LQR stays well conditioned.
+
+    Parameters
+    ----------
+    delay : float
+        The delay (s), > 0.
+    order : int, default `PADE_ORDER`
+        Degree of numerator and denominator.
+
+    Returns
+    -------
+    a : ndarray, shape (order, order)
+        System matrix (1/s).
+    b : ndarray, shape (order, 1)
+        Input matrix (1/s).
+    c : ndarray, shape (1, order)
+        Output matrix.
+    d : ndarray, shape (1, 1)
+        Feedthrough, (−1)^order.
+
+    Examples
+    --------
+    An all-pass of unit static gain whose phase at ωL = 1 is close to −1 rad:
+
+    >>> import numpy as np
+    >>> a, b, c, d = pade(0.005)
+    >>> H = lambda s: (c @ np.linalg.solve(s * np.eye(2) - a, b) + d)[0, 0]
+    >>> round(float(abs(H(0.0))), 12), round(float(abs(H(200j))), 12), round(float(np.angle(H(200j))), 4)
+    (1.0, 1.0, -0.9987)
+    """
     k = np.arange(order + 1)
     den = np.array(
         [

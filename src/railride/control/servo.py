@@ -31,8 +31,21 @@ from railride.jit import njit
 
 @dataclass(frozen=True)
 class ServoSpec:
-    """Servo natural frequency (Hz), damping ratio, angle (rad), rate (rad/s) and torque
-    (N·m) limits."""
+    """The tilt servo's dynamics and limits (module docstring).
+
+    Attributes
+    ----------
+    bandwidth_hz : float
+        Natural frequency f_a = ω_a/2π of the position loop (Hz).
+    damping_ratio : float
+        Its damping ratio ζ_a (-).
+    max_angle : float
+        Angle limit θ_max (rad, ±): reference clamp and end stop.
+    max_rate : float
+        Rate limit of the reference θ̇_max (rad/s).
+    max_torque : float
+        Torque limit (N·m): the bolster stalls against a load at it.
+    """
 
     bandwidth_hz: float
     damping_ratio: float
@@ -42,8 +55,32 @@ class ServoSpec:
 
 
 class TiltServo:
-    """``n`` identical bolster servos stepped together. ``angle``, ``rate`` (arrays of n)
-    hold the state; the arithmetic is `servo_step`, which compiled loops call directly."""
+    """``n`` identical bolster servos stepped together (module docstring).
+
+    ``angle``, ``rate`` (arrays of n, rad and rad/s) hold the state, ``hits`` the steps on
+    which each limit acted; the arithmetic is `servo_step`, which compiled loops call
+    directly.
+
+    Parameters
+    ----------
+    spec : ServoSpec
+        Dynamics and limits.
+    n : int
+        Number of bolsters.
+    dt : float
+        Step (s).
+
+    Examples
+    --------
+    A command of 0.2 rad beyond the 0.14 rad limit: the reference ramps at 0.1 rad/s
+    (140 steps of 1 mrad, 139 of them rate-limited) and the bolsters settle on the limit.
+
+    >>> servo = TiltServo(ServoSpec(2.0, 0.7, 0.14, 0.1, 1e5), n=2, dt=0.01)
+    >>> for _ in range(500):
+    ...     angle, rate = servo.step(0.2, [0.0, 0.0])
+    >>> angle.round(6).tolist(), rate.round(9).tolist(), servo.hits
+    ([0.14, 0.14], [0.0, 0.0], {'angle': 500, 'rate': 139, 'torque': 0})
+    """
 
     def __init__(self, spec: ServoSpec, n: int, dt: float):
         self.spec, self.n, self.dt = spec, n, dt
@@ -94,7 +131,22 @@ class TiltServo:
 
 @njit(cache=True)
 def servo_step(params, state, counts, command, torques):
-    """One step of every servo in ``state`` (3, n) in place; ``counts`` += limit hits."""
+    """One step of every servo in place (module docstring); compiled.
+
+    Parameters
+    ----------
+    params : ndarray, shape (9,)
+        `TiltServo.params`: the exact step's a00, a01, b0, a10, a11, b1, then θ_max (rad),
+        θ̇_max·dt (rad) and the torque limit (N·m).
+    state : ndarray, shape (3, n)
+        Angle (rad), rate (rad/s) and rate-limited reference (rad) per bolster; updated.
+    counts : ndarray of int64, shape (3,)
+        Steps on which the angle, rate and torque limits acted; incremented.
+    command : float
+        Tilt command (rad).
+    torques : ndarray, shape (n,)
+        The loads on the bolsters (N·m).
+    """
     a00, a01, b0, a10, a11, b1, max_angle, max_step, max_torque = params
     target = command
     angle_hit = abs(target) > max_angle

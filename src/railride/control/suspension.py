@@ -19,8 +19,31 @@ from railride.control.plant import Plant
 
 
 class ActiveSuspension:
-    """Wraps ``controller`` (any `Controller` reading rows of ``plant``) with the actuators'
-    limits; ``noise``: {signal kind: standard deviation}, e.g. {"car_body_velocity": 1e-3}."""
+    """A `Controller` wrapped with sensor noise and the actuators' limits (module docstring).
+
+    Its measurements are the inner controller's, then the actuator strokes; after a run
+    ``demanded``, ``saturated`` and ``stroke_cut`` hold, per step, what the controller
+    asked for (N) and where the force limit and the end-of-stroke cut acted.
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant whose output rows the controller reads.
+    controller : Controller
+        The inner controller; it must set ``plant``'s force commands, in their order.
+    actuators : Actuators
+        Force, bandwidth and stroke limits.
+    noise : dict of str to float, optional
+        Standard deviation per signal kind, in its SI unit, e.g.
+        {"car_body_velocity": 1e-3} (m/s); none if omitted.
+    seed : int, default 0
+        Seed of the noise generator, drawn again at every ``reset``.
+
+    Raises
+    ------
+    ValueError
+        A controller that does not set the plant's commands in order.
+    """
 
     def __init__(
         self,

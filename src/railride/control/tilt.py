@@ -45,8 +45,17 @@ MIN_SPEED = 1.0  # m/s: below it the precedence delay is held at its 1 m/s value
 
 @dataclass(frozen=True)
 class Gains:
-    """Quasi-static gains of the vehicle: floor per unit a_t (1 + s_r), floor per radian of
-    bolster tilt (m/s²/rad), precedence sensor per unit a_t."""
+    """Quasi-static gains of the vehicle (`railride.vehicles.tilting`).
+
+    Attributes
+    ----------
+    floor : float
+        Floor lateral specific force per unit track-plane acceleration a_t, 1 + s_r (-).
+    tilt : float
+        Floor lateral specific force per radian of bolster tilt (m/s²/rad).
+    sensor : float
+        Precedence sensor's reading per unit a_t (-).
+    """
 
     floor: float
     tilt: float
@@ -55,8 +64,23 @@ class Gains:
 
 @dataclass(frozen=True)
 class TiltSettings:
-    """Strategy, compensation ratio C (0–1), filter corner (Hz), nulling loop rate (1/s),
-    precedence distance (m), deadband (rad)."""
+    """Settings of a tilt controller (module docstring).
+
+    Attributes
+    ----------
+    strategy : {"nulling", "precedence", "preview"}, default "precedence"
+        How â_t is estimated.
+    compensation : float, default 0.65
+        Compensation ratio C (0–1); 0 switches the tilt off.
+    filter_hz : float, default 0.5
+        Corner of the second-order Butterworth low-pass (Hz).
+    loop_rate : float, default 0.4
+        Integral rate of the nulling loop (1/s).
+    precedence_m : float, default 0.0
+        Distance d of the precedence sensor ahead of this car (m).
+    deadband : float, default 0.2°
+        Commands below it are zeroed (rad).
+    """
 
     strategy: str = "precedence"
     compensation: float = 0.65
@@ -67,14 +91,51 @@ class TiltSettings:
 
 
 def group_delay(corner_hz: float) -> float:
-    """DC group delay (s) of the second-order Butterworth low-pass: √2/ω_c."""
+    """DC group delay of the second-order Butterworth low-pass: √2/ω_c.
+
+    Parameters
+    ----------
+    corner_hz : float
+        Corner frequency f_c = ω_c/2π (Hz).
+
+    Returns
+    -------
+    float
+        The group delay at zero frequency (s).
+
+    Examples
+    --------
+    >>> round(group_delay(0.5), 6)  # √2/π
+    0.450158
+    """
     return math.sqrt(2.0) / (2 * math.pi * corner_hz)
 
 
 class TiltController:
-    """One strategy; ``step`` returns the bolster tilt command (rad). The arithmetic is
-    `tilt_step` on the arrays ``params``, ``state``, ``buffer``, which compiled loops
-    call directly."""
+    """One strategy; ``step`` returns the bolster tilt command (rad).
+
+    The arithmetic is `tilt_step` on the arrays ``params``, ``state``, ``buffer``, which
+    compiled loops call directly. Its ``measurements`` are the strategy's signals
+    (`MEASUREMENTS`): m/s² and rad, m/s² and m/s, or m/s².
+
+    Parameters
+    ----------
+    settings : TiltSettings
+        Strategy and tuning; may be replaced while running (the filters keep their state).
+    gains : Gains
+        The vehicle's quasi-static gains.
+    dt : float
+        Step (s); ``step`` must be called with it.
+
+    Examples
+    --------
+    Preview of a_t = 1 m/s²: θ = −(g_a − 1 + C)·â_t / g_θ = −0.85/9 rad; a tenth of a
+    milliradian falls in the deadband.
+
+    >>> ctl = TiltController(TiltSettings(strategy="preview"), Gains(1.2, 9.0, 1.0), dt=0.01)
+    >>> ctl.measurements, ctl.step([1.0], 0.01).round(9).tolist(), ctl.step([0.01], 0.01).tolist()
+    (('preview_at',), [-0.094444444], [0.0])
+    """
 
     commands = ("tilt_command",)
 
@@ -143,7 +204,26 @@ def _low_pass(params, state, j, x):
 
 @njit(cache=True)
 def tilt_step(params, state, buffer, measured):
-    """The command (rad) for this step; ``measured`` the strategy's signals (module doc)."""
+    """The tilt command for this step (module docstring); compiled.
+
+    Parameters
+    ----------
+    params : ndarray, shape (15,)
+        `TiltController.params`: strategy index, C, loop rate (1/s), g_θ (m/s²/rad),
+        sensor gain, distance (m), τ_f (s), deadband (rad), angle per unit â_t (rad·s²/m),
+        the biquad's b0, b1, b2, a1, a2, and dt (s).
+    state : ndarray, shape (6,)
+        Two filters' states, the nulling integral (rad), the step count; updated.
+    buffer : ndarray, shape (n_buffer,)
+        The precedence delay line; updated.
+    measured : ndarray, shape (2,)
+        The strategy's signals (`MEASUREMENTS`), zero-padded.
+
+    Returns
+    -------
+    float
+        The bolster tilt command (rad).
+    """
     strategy, c, loop_rate, g_tilt, g_sensor, distance, tau_f, deadband, scale = params[:9]
     dt = params[14]
     if c == 0.0:
@@ -171,8 +251,19 @@ def tilt_step(params, state, buffer, measured):
 
 
 class TiltSystem:
-    """Tilt controller + bolster servos as one `Controller`: reads the controller's
-    measurements and the bolster loads, sets the bolster angles and rates."""
+    """Tilt controller + bolster servos as one `Controller`.
+
+    It reads the controller's measurements and the bolster loads ("bolster_torque_<j>",
+    N·m) and sets the bolster angles and rates ("w:bolster_<j>" rad, "wdot:bolster_<j>"
+    rad/s).
+
+    Parameters
+    ----------
+    controller : TiltController
+        The strategy.
+    servo : TiltServo
+        The bolster servos, one per bogie.
+    """
 
     def __init__(self, controller: TiltController, servo: TiltServo):
         self.controller, self.servo = controller, servo
@@ -252,7 +343,38 @@ def superposed_loop(
     servo_state,
     counts,
 ):
-    """`TiltSystem.run_superposed` in one compiled loop (same arithmetic as its `step`)."""
+    """`TiltSystem.run_superposed` in one compiled loop (same arithmetic as its `step`).
+
+    Parameters
+    ----------
+    Phi : ndarray, shape (n, n)
+        The plant's transition.
+    Gc : ndarray, shape (n, n_c)
+        Its columns of the bolster inputs (angle and rate per bolster).
+    C : ndarray, shape (n_y, n)
+        All its output rows.
+    Dc : ndarray, shape (n_y, n_c)
+        Their feedthrough from the bolster inputs.
+    y_exo : ndarray, shape (n_m, n_t)
+        The track-driven measurements: the controller's n_ctrl, then the bolster torques.
+    rows : ndarray of int64, shape (n_m,)
+        Plant output row of each measurement's command-driven part.
+    live : ndarray of bool, shape (n_m,)
+        Whether a measurement has a command-driven part (a row of the plant).
+    n_ctrl : int
+        How many measurements the controller reads.
+    ctrl_params, ctrl_state, buffer : ndarray
+        `tilt_step`'s arrays; updated.
+    servo_params, servo_state, counts : ndarray
+        `servo_step`'s arrays; updated.
+
+    Returns
+    -------
+    commands : ndarray, shape (n_c, n_t)
+        The bolster angles (rad) and rates (rad/s) applied.
+    y_cmd : ndarray, shape (n_y, n_t)
+        The command-driven part of every plant output.
+    """
     n, n_c = Phi.shape[0], Gc.shape[1]
     n_m, n_t = y_exo.shape
     n_servo = servo_state.shape[1]

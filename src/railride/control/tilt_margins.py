@@ -61,7 +61,22 @@ def _plant(discrete, commanded, rows, z):
 
 
 def controller_response(params, z, speed: float) -> np.ndarray:
-    """C(z) of the tilt controller per measured signal (module doc), (n_measured, n_z)."""
+    """C(z) of the tilt controller per measured signal (module docstring).
+
+    Parameters
+    ----------
+    params : ndarray, shape (15,)
+        `TiltController.params` (`railride.control.tilt.tilt_step`).
+    z : ndarray of complex, shape (n_z,)
+        Points z = e^(jω dt).
+    speed : float
+        Running speed (m/s), for the precedence delay.
+
+    Returns
+    -------
+    ndarray of complex, shape (n_measured, n_z)
+        Command (rad) per unit of each measured signal.
+    """
     strategy, c, loop_rate, g_tilt, g_sensor, distance, tau_f, _, scale = params[:9]
     dt = params[14]
     F = _biquad(params, z)
@@ -75,11 +90,33 @@ def controller_response(params, z, speed: float) -> np.ndarray:
 
 
 def margins(controller, servo, discrete, commanded, rows, speed: float):
-    """(report, curve) of the tilt loop (module doc) at ``speed`` (m/s): the report has the
-    gain and phase margins and the closed loop's stability from its eigenvalues
-    (`closed_loop_stability`); curve = (f (Hz), L(f)) for a Bode or Nyquist diagram, None
-    without feedback. ``rows``: the plant row of each controller measurement, None where the
-    signal does not come from this car's outputs."""
+    """Gain and phase margins and the stability of the tilt loop (module docstring).
+
+    Parameters
+    ----------
+    controller : TiltController
+        The tilt controller (its ``params``, ``dt`` and ``measurements``).
+    servo : TiltServo
+        The bolster servos (one reference for all).
+    discrete : DiscreteModel
+        The car at the controller's step.
+    commanded : ndarray of int, shape (2·n_bolsters,)
+        The plant's input columns of the bolster angles and rates (θ1, θ̇1, θ2, θ̇2, …).
+    rows : sequence of int or None
+        The plant output row of each controller measurement; None where the signal does not
+        come from this car's outputs (the car ahead, the track database).
+    speed : float
+        Running speed (m/s), for the precedence delay.
+
+    Returns
+    -------
+    report : dict
+        "strategy" and "feedback"; with feedback the `crossover_margins` entries, "stable"
+        and "spectral_radius" (`closed_loop_stability`); without, a "note".
+    curve : tuple of 2 ndarray, shape (n_f,) each, or None
+        f (Hz, up to the Nyquist frequency) and L(f), for a Bode or Nyquist diagram; None
+        without feedback.
+    """
     params, dt = controller.params, controller.dt
     name = controller.settings.strategy
     live = [i for i in range(len(controller.measurements)) if rows[i] is not None]
@@ -103,10 +140,26 @@ def margins(controller, servo, discrete, commanded, rows, speed: float):
 
 
 def controller_form(params, speed: float, live) -> LinearForm:
-    """A minimal state-space realisation of C(z) (`controller_response`) from the ``live``
-    measurements to the tilt command: C(z) = G(z)·w, one shared SISO G = num/den in powers
-    of z (`scipy.signal.tf2ss`) fed by the weighted sum w·m of the measurements (one
-    integrator for nulling's two signals, not two)."""
+    """A minimal state-space realisation of C(z) (`controller_response`).
+
+    C(z) = G(z)·w: one shared SISO G = num/den in powers of z (`scipy.signal.tf2ss`) fed by
+    the weighted sum w·m of the measurements (one integrator for nulling's two signals,
+    not two).
+
+    Parameters
+    ----------
+    params : ndarray, shape (15,)
+        `TiltController.params`.
+    speed : float
+        Running speed (m/s), for the precedence delay.
+    live : sequence of int
+        The measurements with a plant row, the form's inputs.
+
+    Returns
+    -------
+    LinearForm
+        From the ``live`` measurements to the tilt command (rad).
+    """
     strategy, c, loop_rate, g_tilt, g_sensor, distance, tau_f, _, scale = params[:9]
     dt = params[14]
     b0, b1, b2, a1, a2 = params[9:14]
@@ -128,9 +181,32 @@ def controller_form(params, speed: float, live) -> LinearForm:
 def closed_loop_stability(
     controller, servo, discrete, commanded, rows, speed: float
 ) -> LoopStability:
-    """Eigenvalues of the linearised tilt loop closed (module doc): one servo (θ, θ̇, the
-    same reference for every bolster) in series with the car, closed through one step of
-    memory by `controller_form` (`railride.control.linear.loop_matrix`)."""
+    """Eigenvalues of the linearised tilt loop closed (module docstring).
+
+    One servo (θ, θ̇, the same reference for every bolster) in series with the car, closed
+    through one step of memory by `controller_form` (`railride.control.linear.loop_matrix`).
+
+    Parameters
+    ----------
+    controller : TiltController
+        The tilt controller (its ``params``, ``dt`` and ``measurements``).
+    servo : TiltServo
+        The bolster servos (one reference for all).
+    discrete : DiscreteModel
+        The car at the controller's step.
+    commanded : ndarray of int, shape (2·n_bolsters,)
+        The plant's input columns of the bolster angles and rates (θ1, θ̇1, θ2, θ̇2, …).
+    rows : sequence of int or None
+        The plant output row of each controller measurement; None where the signal does not
+        come from this car's outputs (the car ahead, the track database).
+    speed : float
+        Running speed (m/s), for the precedence delay.
+
+    Returns
+    -------
+    LoopStability
+        The loop's eigenvalues at the controller's step.
+    """
     live = [i for i in range(len(controller.measurements)) if rows[i] is not None]
     a00, a01, b0, a10, a11, b1 = servo.params[:6]
     As, bs = np.array([[a00, a01], [a10, a11]]), np.array([[b0], [b1]])
@@ -146,8 +222,31 @@ def closed_loop_stability(
 
 
 def loop_gain(controller, servo, discrete, commanded, rows, speed: float, f) -> np.ndarray:
-    """L(e^(j2πf·dt)) = −C z⁻¹ P S of the tilt loop (module doc) at frequencies ``f`` (Hz),
-    from the measurements with a plant row (``rows`` as for `margins`)."""
+    """L(e^(j2πf·dt)) = −C z⁻¹ P S of the tilt loop (module docstring).
+
+    Parameters
+    ----------
+    controller : TiltController
+        The tilt controller (its ``params``, ``dt`` and ``measurements``).
+    servo : TiltServo
+        The bolster servos (one reference for all).
+    discrete : DiscreteModel
+        The car at the controller's step.
+    commanded : ndarray of int, shape (2·n_bolsters,)
+        The plant's input columns of the bolster angles and rates (θ1, θ̇1, θ2, θ̇2, …).
+    rows : sequence of int or None
+        The plant output row of each controller measurement; None where the signal does not
+        come from this car's outputs (the car ahead, the track database).
+    speed : float
+        Running speed (m/s), for the precedence delay.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), below the Nyquist frequency 1/(2 dt).
+
+    Returns
+    -------
+    ndarray of complex, shape (n_f,)
+        The loop gain (-), from the measurements with a plant row.
+    """
     live = [i for i in range(len(controller.measurements)) if rows[i] is not None]
     z = np.exp(2j * np.pi * np.asarray(f, dtype=float) * controller.dt)
     C = controller_response(controller.params, z, speed)[live]
@@ -157,12 +256,45 @@ def loop_gain(controller, servo, discrete, commanded, rows, speed: float, f) -> 
 
 
 def crossover_margins(f, L) -> dict:
-    """Smallest gain margin (dB) and phase margin (deg) of the loop gain L over ``f`` (Hz),
-    with their crossover frequencies (module doc). The phase margin is the angle between L
-    and −1 at the gain crossover, |180° + arg L| wrapped to 0…180°: with lags and delays the
-    unwrapped crossover phase of a stable loop can lie past −180° (e.g. −335°, where
-    180° + arg L would read −155°). No stability verdict: the margins cannot tell the side
-    of −1 a loop passes on; the callers take it from the closed loop's eigenvalues."""
+    """Smallest gain margin and phase margin of a loop gain, with their crossovers.
+
+    The phase margin is the angle between L and −1 at the gain crossover, |180° + arg L|
+    wrapped to 0…180°: with lags and delays the unwrapped crossover phase of a stable loop
+    can lie past −180° (e.g. −335°, where 180° + arg L would read −155°). No stability
+    verdict: the margins cannot tell the side of −1 a loop passes on; the callers take it
+    from the closed loop's eigenvalues.
+
+    Parameters
+    ----------
+    f : ndarray, shape (n_f,)
+        Frequencies (Hz), ascending.
+    L : ndarray of complex, shape (n_f,)
+        The loop gain at ``f`` (negative feedback).
+
+    Returns
+    -------
+    dict
+        "gain_margin_dB" and "phase_crossover_hz", "phase_margin_deg" (°) and
+        "gain_crossover_hz" (None where there is no crossing), a "warning" when one is below
+        `MIN_GAIN_MARGIN_DB` or `MIN_PHASE_MARGIN_DEG` (else None), and a "note".
+
+    References
+    ----------
+    G. F. Franklin, J. D. Powell and A. Emami-Naeini, *Feedback Control of Dynamic
+    Systems* (gain and phase margins; the 6 dB and 45° floors).
+
+    Examples
+    --------
+    L = 2/(jω + 1)³: |L| = 1/4 at the phase crossover ω = √3 (12.04 dB), and the phase
+    margin 180° − 3·atan(√(2^(2/3) − 1)) = 67.6°:
+
+    >>> import numpy as np
+    >>> f = np.geomspace(1e-3, 10.0, 20001)
+    >>> found = crossover_margins(f, 2.0 / (2j * np.pi * f + 1) ** 3)
+    >>> [round(found[k], 2) for k in ("gain_margin_dB", "phase_crossover_hz",
+    ...                               "phase_margin_deg", "gain_crossover_hz")]
+    [12.04, 0.28, 67.6, 0.12]
+    """
     magnitude, phase = np.abs(L), np.unwrap(np.angle(L))
     gm, gm_f, pm, pm_f = None, None, None, None
     wrapped = (phase + np.pi) / (2 * np.pi)  # integer at arg L = −180° (mod 360°)

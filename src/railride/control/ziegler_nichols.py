@@ -55,7 +55,17 @@ class Gains:
 
 @dataclass(frozen=True)
 class FirstOrderDelay:
-    """K e^(−Ls)/(T s + 1): gain (output units per input unit), delay L (s), time constant T (s)."""
+    """The reaction-curve plant K e^(−Ls)/(T s + 1) (`identify_step`).
+
+    Attributes
+    ----------
+    gain : float
+        Static gain K (output units per input unit).
+    delay : float
+        Apparent delay L (s).
+    time_constant : float
+        Time constant T (s).
+    """
 
     gain: float
     delay: float
@@ -64,15 +74,60 @@ class FirstOrderDelay:
 
 @dataclass(frozen=True)
 class Ultimate:
-    """Ultimate gain Ku (input units per output unit) and period Tu (s)."""
+    """The loop at its stability limit (`ultimate_gain`).
+
+    Attributes
+    ----------
+    gain : float
+        Ultimate gain Ku (input units per output unit).
+    period : float
+        Period Tu of the oscillation at Ku (s).
+    """
 
     gain: float
     period: float
 
 
 def identify_step(t: np.ndarray, y: np.ndarray, step: float) -> FirstOrderDelay:
-    """K, L, T from the response ``y`` (from rest, y[0] = initial value) to a step of size
-    ``step`` at t[0], by the tangent at the steepest point. ``y`` must have settled by t[-1]."""
+    """K, L, T of the reaction curve, by the tangent at its steepest point (module docstring).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s), increasing; the step is applied at t[0].
+    y : ndarray, shape (n,)
+        The response from rest (y[0] the initial value), settled by t[-1].
+    step : float
+        Size of the input step (input units).
+
+    Returns
+    -------
+    FirstOrderDelay
+        K = (y[-1] − y[0])/step, L and T.
+
+    Raises
+    ------
+    ValueError
+        No steady change (a rate has no static gain), a response still moving over its last
+        10 %, or one steepest at the start (no delay: use the ultimate-gain method).
+
+    References
+    ----------
+    J. G. Ziegler and N. B. Nichols, "Optimum settings for automatic controllers",
+    Transactions of the ASME 64, 759–768, 1942.
+
+    Examples
+    --------
+    The response 2(1 − e^(−(t − 0.2)/0.5)) after 0.2 s to a step of 0.5 is steepest at
+    t = L: K = 4, L = 0.2 s, T = 0.5 s (to the 1 ms sampling).
+
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 10.0, 1e-3)
+    >>> y = 2.0 * np.where(t > 0.2, 1 - np.exp(-(t - 0.2) / 0.5), 0.0)
+    >>> plant = identify_step(t, y, 0.5)
+    >>> round(float(plant.gain), 6), round(plant.delay, 6), round(plant.time_constant, 3)
+    (4.0, 0.2, 0.501)
+    """
     t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float) - y[0]
     final = y[-1]
     if not abs(final) > STEADY_FRACTION * np.abs(y).max():
@@ -120,6 +175,11 @@ def step_rules(plant: FirstOrderDelay, rule: str = "pid") -> Gains:
     KeyError
         An unknown ``rule``.
 
+    References
+    ----------
+    J. G. Ziegler and N. B. Nichols, "Optimum settings for automatic controllers",
+    Transactions of the ASME 64, 759–768, 1942.
+
     Examples
     --------
     K = 1, L = 0.1 s, T = 1 s (a = 0.1): PID Kp = 1.2/a = 12, Ti = 2L, Td = L/2.
@@ -158,6 +218,11 @@ def ultimate_rules(ultimate: Ultimate, rule: str = "pid") -> Gains:
     KeyError
         An unknown ``rule``.
 
+    References
+    ----------
+    J. G. Ziegler and N. B. Nichols, "Optimum settings for automatic controllers",
+    Transactions of the ASME 64, 759–768, 1942.
+
     Examples
     --------
     Ku = 10, Tu = 0.5 s: PID Kp = 0.6 Ku = 6, Ti = Tu/2, Td = Tu/8.
@@ -177,8 +242,28 @@ def ultimate_rules(ultimate: Ultimate, rule: str = "pid") -> Gains:
 def step_response(
     d: DiscreteModel, commands: np.ndarray, rows: np.ndarray, amplitude: float, duration: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Open-loop response of the output ``rows`` to a step of ``amplitude`` on the input
-    columns ``commands`` at t = 0, from rest: (t, y of shape (len(rows), n_t))."""
+    """Open-loop response to a step on the command inputs at t = 0, from rest.
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The plant.
+    commands : ndarray of int, shape (n_u,)
+        The input columns stepped together.
+    rows : ndarray of int, shape (n_rows,)
+        The output rows returned.
+    amplitude : float
+        Step size (input units: N for forces).
+    duration : float
+        Length of the record (s).
+
+    Returns
+    -------
+    t : ndarray, shape (n_t,)
+        Times (s), n_t = round(duration/dt) + 1.
+    y : ndarray, shape (n_rows, n_t)
+        The responses, in each output's unit.
+    """
     n = int(round(duration / d.dt)) + 1
     u = np.zeros((d.Gamma.shape[1], n))
     u[commands, :] = amplitude
@@ -193,8 +278,40 @@ def ultimate_gain(
     k_max: float,
     k_min: float | None = None,
 ) -> Ultimate | None:
-    """Ku, Tu of proportional feedback u = −k y[rows] (one gain on every channel, the
-    measurement one step old), or None if the loop stays stable up to ``k_max``."""
+    """Ku, Tu of proportional feedback u = −k y[rows] (module docstring).
+
+    One gain on every channel, the measurement one step old; Ku is bracketed on a
+    logarithmic grid of 60 gains, then bisected to 1e-7 relative.
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The plant.
+    commands : ndarray of int, shape (n,)
+        The input columns the feedback sets.
+    rows : ndarray of int, shape (n,)
+        The output rows it reads, one per command.
+    k_max : float
+        Largest gain tried (input units per output unit).
+    k_min : float, optional
+        Smallest gain tried; k_max·1e-8 if omitted.
+
+    Returns
+    -------
+    Ultimate or None
+        Ku and Tu = 2π dt / arg μ of the eigenvalue μ that crosses the unit circle; None if
+        the loop stays stable up to ``k_max``.
+
+    Raises
+    ------
+    ValueError
+        A loop already unstable at the smallest gain tried.
+
+    References
+    ----------
+    J. G. Ziegler and N. B. Nichols, "Optimum settings for automatic controllers",
+    Transactions of the ASME 64, 759–768, 1942.
+    """
     selection = np.zeros((len(rows), d.C.shape[0]))
     selection[np.arange(len(rows)), rows] = 1.0
 
