@@ -7,7 +7,7 @@ import pkgutil
 
 import pytest
 
-PACKAGES = ("model", "engine", "comfort", "track", "control", "contact")
+PACKAGES = ("model", "engine", "comfort", "track", "control", "contact", "motion")
 
 
 def module_names(package: str) -> list[str]:

@@ -7,6 +7,7 @@ The modules in TO_DO are those still without these sections: a module leaves the
 its docstrings are complete (a test says when), and a module not on it fails the test when one
 of its functions or classes loses a section."""
 
+import enum
 import functools
 import importlib
 import inspect
@@ -76,14 +77,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.serve",
     "railride.gui.supervisor",
     "railride.gui.viewer",
-    "railride.motion.limits",
-    "railride.motion.node",
-    "railride.motion.platform",
-    "railride.motion.replay",
-    "railride.motion.safety",
-    "railride.motion.stewart",
-    "railride.motion.washout",
-    "railride.motion.workspace",
     "railride.realtime.car",
     "railride.realtime.clock",
     "railride.realtime.link",
@@ -149,6 +142,8 @@ def missing_sections(item: object) -> list[str]:
         return ["docstring"]
     documented = set(check.doc_all_parameters)
     if getattr(item, "_is_protocol", False):  # typing.Protocol: an interface, never called
+        return []
+    if inspect.isclass(item) and issubclass(item, enum.Enum):  # members, not a constructor
         return []
     if inspect.isclass(item):
         documented |= {

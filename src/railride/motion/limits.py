@@ -39,7 +39,23 @@ GRID = np.linspace(0.0, 1.0, 17)
 
 @dataclass
 class Limited:
-    """One limited command: pose (m, rad), leg lengths (m) and what acted."""
+    """One limited command and what acted on it.
+
+    Attributes
+    ----------
+    pose : ndarray, shape (6,)
+        The pose sent (m, rad).
+    lengths : ndarray, shape (6,)
+        Its leg lengths (m).
+    envelope_limited : bool
+        The range, velocity or acceleration changed the target.
+    actuator_limited : bool
+        The legs (target scaling or step scaling) changed it.
+    hard_stop : bool
+        Even braking broke a hard actuator limit: the pose is held.
+    invalid_target : bool, default False
+        The target was not finite: braking towards the last pose.
+    """
 
     pose: np.ndarray
     lengths: np.ndarray
@@ -50,7 +66,26 @@ class Limited:
 
 
 class Limiter:
-    """Stateful limiter for one platform at step ``dt`` (s)."""
+    """Stateful limiter for one platform (module docstring), at rest at its park pose.
+
+    Parameters
+    ----------
+    platform : Platform
+        Envelope, legs and joints.
+    dt : float
+        Command step (s).
+
+    Examples
+    --------
+    From rest, a 0.2 m surge step moves by A·dt² = 0.5 g·(0.01 s)² in the first step:
+
+    >>> import numpy as np
+    >>> from railride.motion.platform import load_platform
+    >>> limiter = Limiter(load_platform("seed-000"), dt=0.01)
+    >>> out = limiter.step([0.2, 0.0, -0.17, 0.0, 0.0, 0.0])
+    >>> round(float(out.pose[0]), 6), out.envelope_limited, out.hard_stop
+    (0.00049, True, False)
+    """
 
     def __init__(self, platform: Platform, dt: float):
         self.p, self.g, self.dt = platform, platform.geometry, dt
@@ -229,8 +264,35 @@ def _scale(a, x):
 
 
 def usage(platform: Platform, pose: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, float]:
-    """|pose| / range per DOF, and the largest leg travel from neutral over the travel
-    available towards that end (0 at neutral, 1 at an end stop)."""
+    """How much of the envelope and of the legs' travel a pose uses.
+
+    Parameters
+    ----------
+    platform : Platform
+        Ranges and leg limits.
+    pose : ndarray, shape (6,)
+        Pose (m, rad).
+    lengths : ndarray, shape (6,)
+        Its leg lengths (m).
+
+    Returns
+    -------
+    envelope : ndarray, shape (6,)
+        |pose| / range per DOF (-).
+    travel : float
+        The largest leg travel from neutral over the travel available towards that end
+        (0 at neutral, 1 at an end stop).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from railride.motion.platform import load_platform
+    >>> platform = load_platform("seed-000")
+    >>> envelope, travel = usage(platform, np.array([0.1, 0, 0, 0, 0, 0]),
+    ...                          np.full(6, platform.home_length))
+    >>> envelope.tolist(), travel
+    ([0.5, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0)
+    """
     g, L0 = platform.geometry, platform.home_length
     travel = max(
         (L - L0) / (g.max_length - L0) if L >= L0 else (L0 - L) / (L0 - g.min_length)

@@ -42,14 +42,47 @@ REQUEST = {
 
 
 def seat_inputs(state) -> tuple[np.ndarray, np.ndarray]:
-    """(f, ω) in package axes from a protocol VehicleState (cab axes)."""
+    """The seat's specific force and angular rate in package axes from a VehicleState.
+
+    Parameters
+    ----------
+    state : VehicleState
+        A protocol message: ``seat_force`` (m/s²) and ``seat_rate`` (rad/s) in cab axes
+        (x forward, y right, z down).
+
+    Returns
+    -------
+    f : ndarray, shape (3,)
+        Specific force (m/s²), y left, z up.
+    omega : ndarray, shape (3,)
+        Angular rate (rad/s), same axes.
+
+    Examples
+    --------
+    >>> from railride.realtime.messages import VehicleState
+    >>> f, omega = seat_inputs(VehicleState(seat_force=(0.5, 1.0, -9.8), seat_rate=(0.01, 0.02, 0.03)))
+    >>> f.tolist(), omega.tolist()
+    ([0.5, -1.0, 9.8], [0.01, -0.02, -0.03])
+    """
     return CAB * np.asarray(state.seat_force, dtype=float), CAB * np.asarray(
         state.seat_rate, dtype=float
     )
 
 
 def command_message(c: Command) -> pr.MotionCommand:
-    """The MOTION_COMMAND for one command (pose in cab axes)."""
+    """The MOTION_COMMAND for one command.
+
+    Parameters
+    ----------
+    c : Command
+        The motion base's command at this tick.
+
+    Returns
+    -------
+    MotionCommand
+        Pose in cab axes (m, rad), leg lengths (m) and the state requested of the
+        actuator controller.
+    """
     return pr.MotionCommand(
         pose=tuple(float(v) for v in CAB_POSE * c.pose),
         lengths=tuple(float(v) for v in c.lengths),
@@ -58,7 +91,19 @@ def command_message(c: Command) -> pr.MotionCommand:
 
 
 def status_message(c: Command) -> pr.MotionStatus:
-    """The MOTION_STATUS for one command."""
+    """The MOTION_STATUS for one command.
+
+    Parameters
+    ----------
+    c : Command
+        The motion base's command at this tick.
+
+    Returns
+    -------
+    MotionStatus
+        State, flags (stale input, envelope or actuator limited, washing out), envelope
+        usage per DOF, actuator usage and leg lengths (m).
+    """
     flags = (
         (pr.MotionFlag.STALE_INPUT if c.stale else 0)
         | (pr.MotionFlag.ENVELOPE_LIMITED if c.envelope_limited else 0)
@@ -76,6 +121,26 @@ def status_message(c: Command) -> pr.MotionStatus:
 
 @dataclass
 class Counters:
+    """What a `Node` has seen.
+
+    Attributes
+    ----------
+    received : int
+        Packets the link accepted.
+    dropped : int
+        Packets the link dropped (malformed, unauthenticated, duplicate, …).
+    refused : int
+        Vehicle states outside the base's input limits, not fed.
+    ticks : int
+        Ticks run.
+    overruns : int
+        Ticks started more than one step late.
+    step_max : float
+        Longest tick (s).
+    states : dict of str to int
+        Ticks per motion base state.
+    """
+
     received: int = 0  # packets the link accepted
     dropped: int = 0  # packets the link dropped (malformed, unauthenticated, duplicate, …)
     refused: int = 0  # vehicle states outside the base's input limits: not fed
@@ -86,9 +151,22 @@ class Counters:
 
 
 class Node:
-    """One motion node: a link to listen on (`railride.realtime.link.Endpoint`: the
-    protocol's sequence rules and, with ``key``, its authentication), endpoints to send
-    to, a MotionBase."""
+    """One motion node: a link to listen on, endpoints to send to, a MotionBase.
+
+    Parameters
+    ----------
+    base : MotionBase
+        The motion base it drives.
+    listen : str
+        "host:port" to receive VEHICLE_STATE and OPERATOR_COMMAND on
+        (`railride.realtime.link.Endpoint`: the protocol's sequence rules).
+    send : str
+        "host:port" of the actuator controller (MOTION_COMMAND).
+    status : str
+        "host:port" of the status endpoint (MOTION_STATUS).
+    key : bytes, optional
+        Shared key: packets are authenticated when given.
+    """
 
     def __init__(
         self, base: MotionBase, listen: str, send: str, status: str, key: bytes | None = None

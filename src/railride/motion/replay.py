@@ -24,9 +24,28 @@ from railride.motion.washout import WashoutFile, platform_specific_force
 
 
 def read_inputs(result: Path, strategy: str | None = None) -> dict:
-    """Time (s), f (n, 3) and ω (n, 3) from a curving result folder, with provenance:
-    ``strategy`` one of the run's tilt strategies (None: the scenario's own, first in
-    summary.json)."""
+    """The seat's specific force and angular rates from a curving result folder.
+
+    Parameters
+    ----------
+    result : Path
+        A `railride run` output folder of a curving scenario (timeseries.nc, summary.json).
+    strategy : str, optional
+        One of the run's tilt strategies; the scenario's own (first in summary.json) if
+        omitted.
+
+    Returns
+    -------
+    dict
+        "t" (n,) s; "f" (n, 3) m/s² and "omega" (n, 3) rad/s in package axes; "strategy";
+        "rates": where the track's roll and yaw rates came from.
+
+    Raises
+    ------
+    InputError
+        A folder without timeseries.nc, a result that is not a curving one, or an unknown
+        strategy.
+    """
     import xarray as xr
 
     nc = result / "timeseries.nc"
@@ -91,8 +110,24 @@ def _line_rates(result: Path, s: np.ndarray, t: np.ndarray) -> tuple[np.ndarray,
 
 
 def replay(platform: Platform, spec: WashoutFile, inputs: dict) -> dict:
-    """Run the motion base over the record at the washout rate (engaged and at neutral
-    first); arrays of time, pose, lengths, usage, state and the platform's specific force."""
+    """Run the motion base over the record at the washout rate (engaged and at neutral first).
+
+    Parameters
+    ----------
+    platform : Platform
+        The motion base.
+    spec : WashoutFile
+        The washout.
+    inputs : dict
+        "t", "f", "omega" as `read_inputs` returns them.
+
+    Returns
+    -------
+    dict
+        At the washout rate (n samples): "t" (n,) s, "f" and "omega" (n, 3) resampled,
+        "pose" (n, 6) m and rad, "lengths" (n, 6) m, "envelope" (n, 6) and "actuator" (n,)
+        usage, "states" (list of str), "cue" (n, 3): the platform's specific force (m/s²).
+    """
     base = MotionBase(platform, spec)
     dt = base.dt
     base.engage()
@@ -131,7 +166,26 @@ def replay(platform: Platform, spec: WashoutFile, inputs: dict) -> dict:
 
 
 def summary(run: dict, inputs: dict, platform: Platform, washout_source: str) -> dict:
-    """The JSON summary of a replay."""
+    """The JSON summary of a replay.
+
+    Parameters
+    ----------
+    run : dict
+        What `replay` returned.
+    inputs : dict
+        What `read_inputs` returned.
+    platform : Platform
+        The motion base.
+    washout_source : str
+        The washout file.
+
+    Returns
+    -------
+    dict
+        Provenance, duration (s), peak pose per DOF (mm, °), peak envelope and actuator
+        usage, leg length range (m), the lateral cue's RMS error and peaks (m/s²) and the
+        states visited.
+    """
     pose, env = run["pose"], run["envelope"]
     err = run["cue"][:, 1] - run["f"][:, 1]
     dofs = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -159,7 +213,17 @@ def summary(run: dict, inputs: dict, platform: Platform, washout_source: str) ->
 
 def plot(run: dict, out: Path, strategy: str = "") -> None:
     """replay.png: cue vs vehicle specific force, platform translations and rotations,
-    leg lengths, envelope usage per degree of freedom and actuator travel."""
+    leg lengths, envelope usage per degree of freedom and actuator travel.
+
+    Parameters
+    ----------
+    run : dict
+        What `replay` returned.
+    out : Path
+        Folder the figure is written to.
+    strategy : str, default ""
+        Tilt strategy named in the title.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

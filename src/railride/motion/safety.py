@@ -28,6 +28,8 @@ from railride.motion.washout import E_Z, Washout, WashoutFile
 
 
 class State(str, Enum):
+    """The motion base's states (module docstring)."""
+
     PARKED = "parked"
     ENGAGING = "engaging"
     RUNNING = "running"
@@ -38,7 +40,31 @@ class State(str, Enum):
 
 @dataclass
 class Command:
-    """What leaves the motion base at one tick."""
+    """What leaves the motion base at one tick.
+
+    Attributes
+    ----------
+    t : float
+        Time of the tick (s).
+    pose : ndarray, shape (6,)
+        Pose from neutral (m, rad), package axes.
+    lengths : ndarray, shape (6,)
+        Leg lengths (m).
+    state : State
+        The state machine's state.
+    envelope : ndarray, shape (6,)
+        |pose| / range per DOF (-).
+    actuator_usage : float
+        Largest leg travel over the travel available (-).
+    envelope_limited, actuator_limited, hard_stop : bool, default False
+        What the limiter did (`railride.motion.limits.Limited`).
+    stale : bool, default False
+        No fresh vehicle state: washing out to neutral.
+    washing_out : bool, default False
+        Moving on a quintic (stale, parking or fault).
+    reason : str, default ""
+        Why the base is parking or faulted.
+    """
 
     t: float  # s
     pose: np.ndarray  # (6,) m, rad from neutral, package axes
@@ -56,7 +82,15 @@ class Command:
 
 @dataclass
 class Quintic:
-    """Rest-to-goal quintic per DOF: q(τ) = Σ c_n τⁿ, τ ∈ [0, T]."""
+    """Rest-to-goal quintic per DOF: q(τ) = Σ c_n τⁿ, τ ∈ [0, T] (`quintic`).
+
+    Attributes
+    ----------
+    c : ndarray, shape (6, 6)
+        Coefficients c_n (rows n = 0…5) per DOF (columns), m/sⁿ or rad/sⁿ.
+    T : float
+        Duration (s); ``at(τ)`` holds the goal after it.
+    """
 
     c: np.ndarray  # (6 coefficients, 6 DOF)
     T: float
@@ -100,9 +134,41 @@ def _fits(c: np.ndarray, T: float, jerk: np.ndarray, vel: np.ndarray, acc: np.nd
 
 
 def quintic(q0, v0, a0, q1, jerk, vel, acc) -> Quintic:
-    """The shortest (to 1 %) quintic from (q0, v0, a0) to q1 at rest within the jerk limit
-    and the velocity and acceleration limits (the velocity limit widened to |v0| if the
-    start is faster; the limiter still bounds every command)."""
+    """The shortest (to 1 %) quintic from (q0, v0, a0) to q1 at rest within the limits.
+
+    The velocity limit is widened to |v0| if the start is faster; the limiter still bounds
+    every command.
+
+    Parameters
+    ----------
+    q0, v0, a0 : ndarray, shape (6,)
+        Start pose (m, rad), velocity and acceleration.
+    q1 : ndarray, shape (6,)
+        Goal pose, reached at rest.
+    jerk, vel, acc : ndarray, shape (6,)
+        Jerk, velocity and acceleration limits per DOF (m/s³, m/s, m/s² or rad units).
+
+    Returns
+    -------
+    Quintic
+        The trajectory.
+
+    Raises
+    ------
+    ValueError
+        No quintic of 600 s or less within the limits.
+
+    Examples
+    --------
+    Rest to rest over h = 0.1 m, the jerk limit 1 m/s³ binding: the peak jerk of the quintic
+    is 60 h/T³, so T ≥ 6^(1/3) = 1.817 s.
+
+    >>> import numpy as np
+    >>> rest, goal = np.zeros(6), np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    >>> path = quintic(rest, rest, rest, goal, np.ones(6), np.full(6, 10.0), np.full(6, 10.0))
+    >>> path.T, float(path.at(path.T / 2)[2]), float(path.at(path.T).round(12)[2])
+    (1.828125, 0.05, 0.1)
+    """
     vel = np.maximum(vel, np.abs(v0))
     T = 0.25
     while not _fits(_coefficients(q0, v0, a0, q1, T), T, jerk, vel, acc):
@@ -122,7 +188,29 @@ def quintic(q0, v0, a0, q1, jerk, vel, acc) -> Quintic:
 
 @dataclass
 class MotionBase:
-    """Platform + washout + limiter + state machine; `feed` inputs, `step` at every tick."""
+    """Platform + washout + limiter + state machine; `feed` inputs, `step` at every tick.
+
+    Parameters
+    ----------
+    platform : Platform
+        The motion base.
+    spec : WashoutFile
+        The washout; its rate is the tick rate.
+    state : State, default State.PARKED
+        The starting state.
+    reason : str, default ""
+        Why it is in that state.
+
+    Examples
+    --------
+    >>> from railride.motion.platform import load_platform
+    >>> from railride.motion.washout import load_washout
+    >>> base = MotionBase(load_platform("seed-000"), load_washout("train")[0])
+    >>> base.engage()
+    >>> command = base.step(0.0)
+    >>> command.state.value, base.refusal([0.0, 0.0, 9.80665], [0.0, 0.0, float("nan")])
+    ('engaging', 'non-finite or malformed vehicle state')
+    """
 
     platform: Platform
     spec: WashoutFile

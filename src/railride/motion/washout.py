@@ -39,6 +39,22 @@ E_Z = np.array([0.0, 0.0, 1.0])
 
 
 class Translational(Strict):
+    """[surge], [sway], [heave] of a washout file: one translational channel.
+
+    Attributes
+    ----------
+    scale : float
+        k_f on the dynamic specific force f − g·e_z (-), ≥ 0.
+    limit_m_s2 : float
+        Limit on the scaled dynamic specific force (m/s²), > 0.
+    omega_rad_s : float
+        ω_n of the second-order high-pass (rad/s).
+    zeta : float
+        ζ of the second-order high-pass (-).
+    omega_b_rad_s : float
+        ω_b of the first-order high-pass that returns the position to neutral (rad/s).
+    """
+
     scale: float = Field(ge=0)
     limit_m_s2: float = Field(gt=0)  # on the scaled dynamic specific force
     omega_rad_s: float  # second-order high-pass corner
@@ -47,6 +63,20 @@ class Translational(Strict):
 
 
 class Rotational(Strict):
+    """[roll], [pitch], [yaw] of a washout file: one rotational high-pass.
+
+    Attributes
+    ----------
+    scale : float
+        k_ω on the angular rate (-), ≥ 0.
+    limit_deg_s : float
+        Limit on the scaled rate (°/s), > 0.
+    omega_rad_s : float
+        ω of the second-order high-pass (rad/s).
+    zeta : float
+        ζ of the second-order high-pass (-).
+    """
+
     scale: float = Field(ge=0)
     limit_deg_s: float = Field(gt=0)
     omega_rad_s: float
@@ -54,6 +84,20 @@ class Rotational(Strict):
 
 
 class Tilt(Strict):
+    """[tilt] of a washout file: tilt coordination of the sustained x and y specific force.
+
+    Attributes
+    ----------
+    omega_rad_s : float
+        ω_t of the second-order low-pass (rad/s).
+    zeta : float
+        ζ_t of the low-pass (-).
+    rate_limit_deg_s : float
+        Rate limit of the tilt angles (°/s), > 0.
+    max_deg : float
+        Largest tilt angle (°), 0 < · < 90.
+    """
+
     omega_rad_s: float
     zeta: float
     rate_limit_deg_s: float = Field(gt=0)
@@ -61,17 +105,61 @@ class Tilt(Strict):
 
 
 class InputChecks(Strict):
+    """[input] of a washout file: the limits beyond which a vehicle state is absurd (park).
+
+    Attributes
+    ----------
+    max_specific_force_m_s2 : float
+        Largest |f − g·e_z| accepted (m/s²).
+    max_angular_rate_deg_s : float
+        Largest |ω| component accepted (°/s).
+    """
+
     max_specific_force_m_s2: float = Field(gt=0)  # |f − g·e_z| above this is absurd: park
     max_angular_rate_deg_s: float = Field(gt=0)
 
 
 class Safety(Strict):
+    """[safety] of a washout file.
+
+    Attributes
+    ----------
+    stale_timeout_s : float
+        No vehicle state for this long washes the platform out to neutral (s).
+    jerk_m_s3, jerk_deg_s3 : float
+        Jerk limits of the wash-out, engage and park trajectories (m/s³, °/s³).
+    """
+
     stale_timeout_s: float = Field(gt=0)
     jerk_m_s3: float = Field(gt=0)  # wash-out, engage and park trajectories
     jerk_deg_s3: float = Field(gt=0)
 
 
 class WashoutFile(Strict):
+    """A washout file (TOML) as read (module docstring).
+
+    Attributes
+    ----------
+    name : str
+        The washout's name.
+    notes : list of str
+        Caveats printed with results.
+    rate_hz : float
+        Step rate (Hz), 60–1000.
+    input : InputChecks
+        Absurd-input limits.
+    surge, sway, heave : Translational
+        The translational channels.
+    tilt : Tilt
+        Tilt coordination.
+    roll, pitch, yaw : Rotational
+        The rotational channels.
+    safety : Safety
+        Stale timeout and trajectory jerk limits.
+    sources : dict of str to str
+        Where each value comes from, by key.
+    """
+
     name: str
     notes: list[str] = []
     rate_hz: float = Field(ge=60, le=1000)
@@ -88,14 +176,50 @@ class WashoutFile(Strict):
 
 
 def resolve(name_or_path: str | Path) -> Path:
-    """A shipped washout by name ("train") or a file path."""
+    """A shipped washout by name ("train") or a file path.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A shipped washout's name, or the path of a .toml file.
+
+    Returns
+    -------
+    Path
+        The file: the shipped one when a name matches and it is not a .toml path.
+    """
     path = Path(name_or_path)
     shipped = WASHOUTS / f"{name_or_path}.toml"
     return path if path.suffix == ".toml" or not shipped.exists() else shipped
 
 
 def load_washout(name_or_path: str | Path = "train") -> tuple[WashoutFile, str]:
-    """Read a washout file and check that every filter is stable (InputError naming the key)."""
+    """Read a washout file and check that every filter is stable (`check`).
+
+    Parameters
+    ----------
+    name_or_path : str or Path, default "train"
+        A shipped washout's name or a file path (`resolve`).
+
+    Returns
+    -------
+    spec : WashoutFile
+        The file as read.
+    source : str
+        Its path.
+
+    Raises
+    ------
+    InputError
+        An unreadable file, a key missing or out of range, or an unstable filter, naming
+        the file and the key.
+
+    Examples
+    --------
+    >>> spec, source = load_washout("train")
+    >>> spec.rate_hz, source.endswith("train.toml")
+    (100.0, True)
+    """
     path = resolve(name_or_path)
     spec = validate(WashoutFile, read_toml(path), str(path))
     check(spec, str(path))
@@ -103,7 +227,28 @@ def load_washout(name_or_path: str | Path = "train") -> tuple[WashoutFile, str]:
 
 
 def check(spec: WashoutFile, source: str) -> None:
-    """Refuse parameters that make a filter unstable, marginal or too fast for the rate."""
+    """Refuse parameters that make a filter unstable, marginal or too fast for the rate.
+
+    Parameters
+    ----------
+    spec : WashoutFile
+        The washout.
+    source : str
+        Its file, for the error message.
+
+    Raises
+    ------
+    InputError
+        A corner or damping ratio not > 0, or a corner ω·(1 + ζ) at or past the Nyquist
+        rate π·rate_hz (rad/s), naming the key.
+
+    Examples
+    --------
+    >>> spec, _ = load_washout("train")
+    >>> check(spec.model_copy(update={"tilt": spec.tilt.model_copy(update={"zeta": 0.0})}), "w.toml")
+    Traceback (most recent call last):
+    railride.errors.InputError: w.toml: tilt.zeta: must be > 0, got 0: the filter has a pole at s = 0 (marginal: no return to neutral)
+    """
     nyquist = math.pi * spec.rate_hz
     items: list[tuple[str, Translational | Tilt | Rotational, tuple[str, ...]]] = [
         (d, getattr(spec, d), ("omega_rad_s", "zeta", "omega_b_rad_s"))
@@ -139,8 +284,26 @@ def _second(omega: float, zeta: float) -> list[float]:
 
 
 def channels(spec: WashoutFile) -> tuple[np.ndarray, ...]:
-    """Continuous (A, B, C, D) of the eight channels: position x, y, z from a_I; tilt
-    low-pass x, y from f_s; roll, pitch, yaw angle from the Euler rates."""
+    """Continuous state space of the eight channels, block-diagonal.
+
+    Parameters
+    ----------
+    spec : WashoutFile
+        The washout.
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        Shapes (n, n), (n, 8), (8, n), (8, 8): inputs a_I (m/s², 3), dynamic f_x, f_y
+        (m/s², 2) and the Euler rates (rad/s, 3); outputs the positions x, y, z (m), the tilt
+        low-pass x, y (m/s²) and the roll, pitch, yaw angles (rad).
+
+    Examples
+    --------
+    >>> spec, _ = load_washout("train")
+    >>> [M.shape for M in channels(spec)]
+    [(19, 19), (19, 8), (8, 19), (8, 8)]
+    """
     blocks = []
     for d in ("surge", "sway", "heave"):
         t = getattr(spec, d)
@@ -157,14 +320,47 @@ def channels(spec: WashoutFile) -> tuple[np.ndarray, ...]:
 
 @dataclass
 class Cue:
-    """One washout output: the pose asked for (m, rad) and its parts."""
+    """One washout output: the pose asked for and its tilt part.
+
+    Attributes
+    ----------
+    pose : ndarray, shape (6,)
+        x, y, z (m), roll, pitch, yaw (rad) from neutral.
+    tilt : ndarray, shape (2,)
+        Roll and pitch of tilt coordination (rad).
+    """
 
     pose: np.ndarray  # (6,) x, y, z, roll, pitch, yaw from neutral
     tilt: np.ndarray  # (2,) roll, pitch of tilt coordination
 
 
 class Washout:
-    """The discrete washout at ``1/rate_hz``; `step` takes f and ω at the driver's seat."""
+    """The discrete washout at step ``1/rate_hz``; `step` takes f and ω at the driver's seat.
+
+    Parameters
+    ----------
+    spec : WashoutFile
+        The washout (checked by `load_washout`).
+
+    References
+    ----------
+    L. D. Reid and M. A. Nahon, "Flight simulation motion-base drive algorithms: Part 1 —
+    Developing and testing the equations", UTIAS Report No. 296, University of Toronto,
+    1985 (the classical washout).
+
+    Examples
+    --------
+    A sustained lateral specific force of 1 m/s² ends in tilt coordination: roll =
+    asin(k_f·f_y/g) = asin(0.8/9.80665) = 4.679°, the sway washed back to neutral.
+
+    >>> import numpy as np
+    >>> spec, _ = load_washout("train")
+    >>> washout = Washout(spec)
+    >>> for _ in range(2000):
+    ...     cue = washout.step([0.0, 1.0, 9.80665], [0.0, 0.0, 0.0])
+    >>> round(float(np.degrees(cue.tilt[0])), 3), bool(abs(cue.pose[1]) < 1e-3)
+    (4.679, True)
+    """
 
     def __init__(self, spec: WashoutFile):
         self.spec = spec
@@ -262,7 +458,27 @@ def _matvec(M, v):
 
 
 def platform_specific_force(pose: np.ndarray, accel: np.ndarray) -> np.ndarray:
-    """Specific force (m/s², platform axes) felt on a platform at ``pose`` accelerating by
-    ``accel`` (m/s², base axes): Rᵀ·(a + g·e_z)."""
+    """Specific force felt on a platform at ``pose`` accelerating by ``accel``: Rᵀ·(a + g·e_z).
+
+    Parameters
+    ----------
+    pose : ndarray, shape (6,)
+        Pose (m, rad); only the angles count.
+    accel : array_like, shape (3,)
+        Acceleration of the platform (m/s², base axes).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Specific force (m/s², platform axes).
+
+    Examples
+    --------
+    At rest rolled by 0.1 rad: (0, g sin φ, g cos φ).
+
+    >>> import numpy as np
+    >>> platform_specific_force(np.array([0, 0, 0, 0.1, 0, 0]), np.zeros(3)).round(6).tolist()
+    [0.0, 0.979031, 9.757658]
+    """
     R = rotation(pose[3], pose[4], pose[5])
     return R.T @ (np.asarray(accel, dtype=float) + GRAVITY * E_Z)

@@ -27,7 +27,34 @@ def _reach(g, axis: int, sign: float, limit: float) -> float:
 
 
 def report(platform: Platform, samples: int = 20000, seed: int = 1) -> tuple[dict, dict]:
-    """(summary, arrays for the plot)."""
+    """The platform's workspace: single-axis reach and a random box of poses.
+
+    Parameters
+    ----------
+    platform : Platform
+        The motion base.
+    samples : int, default 20000
+        Poses drawn uniformly within the ranges of all six DOF at once.
+    seed : int, default 1
+        Seed of the draw.
+
+    Returns
+    -------
+    summary : dict
+        Home leg length and stroke (mm), the condition number at neutral, per DOF and
+        direction the leg changes (mm), validity and reach (mm or °) at the range, and for
+        the box the valid fraction, leg lengths, joint angles, condition number and the leg
+        speed and acceleration with all axes at their limits.
+    arrays : dict
+        "poses" (samples, 6), "valid" (samples,) and "lengths" (samples, 6) m.
+
+    Examples
+    --------
+    >>> from railride.motion.platform import load_platform
+    >>> summary, arrays = report(load_platform("seed-000"), samples=100)
+    >>> summary["home_condition_number"], summary["single_axis"]["surge"]["plus"]["leg_change_mm"]
+    (2.417, [-76.8, 100.1])
+    """
     g, P = platform.geometry, platform.position
     home = stewart.lengths(g, np.zeros(6))
     unit = [1e3] * 3 + [180 / math.pi] * 3
@@ -86,7 +113,22 @@ def report(platform: Platform, samples: int = 20000, seed: int = 1) -> tuple[dic
 
 
 def write(platform: Platform, out: Path, samples: int = 20000) -> dict:
-    """workspace.json and workspace.png into ``out``."""
+    """workspace.json and workspace.png into ``out``.
+
+    Parameters
+    ----------
+    platform : Platform
+        The motion base.
+    out : Path
+        Folder to write to (created).
+    samples : int, default 20000
+        Poses in the random box (`report`).
+
+    Returns
+    -------
+    dict
+        The summary written to workspace.json.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
