@@ -7,7 +7,7 @@ import pkgutil
 
 import pytest
 
-PACKAGES = ("model", "engine", "comfort", "track", "control", "contact", "motion")
+PACKAGES = ("model", "engine", "comfort", "track", "control", "contact", "motion", "scenario")
 
 
 def module_names(package: str) -> list[str]:

@@ -33,6 +33,23 @@ CONSISTENCY_POINTS = 0.5  # % points: a published improvement further off its Wz
 
 @dataclass(frozen=True)
 class ActiveStudy:
+    """The active variants of a scenario (`run_active`).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The controllers, in the order of ``[control]``.
+    data : xarray.Dataset
+        Per output channel "<channel>_active" (controller, case, time) in the channel's
+        unit; "actuator_force" (N) and "actuator_stroke" (m) (controller, case, actuator,
+        time); "passive_actuator_stroke" (m) (case, actuator, time).
+    summary : dict
+        Per controller its design, stability, limits and Wz against passive per speed.
+    loops : dict
+        Per linear controller: (f (Hz), {actuator: L_i(f)}) for the loop plots
+        (`railride.analysis.loops.active_curves`).
+    """
+
     names: tuple[str, ...]
     data: xr.Dataset  # active records: (controller, case, time) and (…, actuator, …)
     summary: dict
@@ -42,8 +59,24 @@ class ActiveStudy:
 
 
 def check_channels(scenario, outputs, source) -> None:
-    """The ``[control]`` channels are vertical outputs of the scenario (checked before any
-    simulation)."""
+    """Check that the ``[control]`` channels are vertical outputs of the scenario, before any
+    simulation.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with a ``[control]`` section.
+    outputs : list of Output
+        Its output channels.
+    source : str
+        The scenario file, for error messages.
+
+    Raises
+    ------
+    InputError
+        An acceleration or displacement channel that is not a vertical output of that
+        quantity, naming ``control.acceleration_channel`` or ``control.displacement_channel``.
+    """
     spec = scenario.control
     channels = _channel_names(outputs)
     for key, channel, quantity in (
@@ -76,8 +109,42 @@ def run_active(
     sperling,
     say,
 ) -> ActiveStudy:
-    """Run every controller of ``scenario.control``; ``sperling(series, direction)`` is the
-    scenario's Wz evaluation, ``passive_rows`` its passive summary rows."""
+    """Run every controller of ``scenario.control`` over the passive run's cases.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with a ``[control]`` section.
+    source : str
+        The scenario file, for error messages.
+    model : LinearModel
+        The vehicle.
+    outputs : list of Output
+        The scenario's channels.
+    motions : list of tuple of ndarray
+        Per case (speed) the leading wheelset's motion (s (m), ṡ (m/s) per time step).
+    profile : RailProfile
+        The rails.
+    passive : xarray.Dataset
+        The passive run (its speeds and time axis).
+    passive_rows : list of dict
+        The passive summary rows, one per speed.
+    sperling : callable
+        ``sperling(series, direction)``: the scenario's Wz evaluation of a record (m/s²).
+    say : callable
+        ``say(text)`` is told each stage.
+
+    Returns
+    -------
+    ActiveStudy
+        Records, summary and loop curves.
+
+    Raises
+    ------
+    InputError
+        An unknown actuator, a delay below 1.5 time steps, a controller that cannot be
+        designed, or an unstable closed loop, naming the key under ``control``.
+    """
     spec = scenario.control
     published_passive = (
         {float(k): v for k, v in scenario.reference.wz.items()} if scenario.reference else {}
@@ -161,8 +228,29 @@ def run_active(
 
 
 def with_actuators(model, use, replaces_damper, source):
-    """The model with only the named actuators (all when ``use`` is empty) and, with
-    ``replaces_damper``, no damping in the elements that act between an actuator's ends."""
+    """The model with only the named actuators and, if asked, no damper alongside them.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+    use : sequence of str
+        The actuators kept; all when empty.
+    replaces_damper : bool
+        Set the damping to zero in the elements acting between a kept actuator's ends.
+    source : str
+        The scenario file, for error messages.
+
+    Returns
+    -------
+    LinearModel
+        ``model`` itself when nothing changes, else the model assembled again.
+
+    Raises
+    ------
+    InputError
+        An actuator the vehicle does not have, naming ``control.actuators.use.<j>``.
+    """
     if not use and not replaces_damper:
         return model
     available = model.actuators

@@ -26,7 +26,33 @@ UNITS = {
 
 
 def build(spec, plant: Plant, force_limit: float, source: str, key: str):
-    """(controller, design facts) for one controller spec."""
+    """Design one controller of a scenario's ``[control]`` for the plant.
+
+    Parameters
+    ----------
+    spec : PIDSpec or SkyhookSpec or LQRSpec
+        One ``[[control.controllers]]`` entry (`railride.scenario.schema`).
+    plant : Plant
+        The active-suspension plant.
+    force_limit : float
+        The actuators' force limit (N).
+    source : str
+        The scenario file, for error messages.
+    key : str
+        The entry's key ("control.controllers.<i>"), for error messages.
+
+    Returns
+    -------
+    controller : Controller
+        The PID, skyhook or LQR controller.
+    facts : dict
+        Its design facts for the summary (gains, tuning, weights).
+
+    Raises
+    ------
+    InputError
+        A design that cannot be made, naming ``key``.
+    """
     commands = tuple(plant.discrete.system.inputs[i] for i in plant.commands)
     if spec.type == "pid":
         return _pid(spec, plant, commands, force_limit, source, key)

@@ -16,7 +16,20 @@ from railride.comfort import amplitude_spectrum, weighting_b
 
 
 def write_all(result, folder: Path) -> list[Path]:
-    """One time plot per channel and one spectrum per vertical/lateral acceleration."""
+    """One time plot per channel and one spectrum per vertical/lateral acceleration.
+
+    Parameters
+    ----------
+    result : RunResult
+        The run; with controllers, their comparison plots too.
+    folder : Path
+        Existing folder the PNG files are written to.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
     written = []
     data = result.data
     if "rail_input" in data:
@@ -75,7 +88,23 @@ STYLES = ("-", "--", "-.", ":")  # one line style per trace: overlapping traces 
 
 def style(k: int) -> dict:
     """Line style and width of the k-th trace of a plot: the first widest and solid, so a
-    later one drawn on top of it leaves it showing at both edges."""
+    later one drawn on top of it leaves it showing at both edges.
+
+    Parameters
+    ----------
+    k : int
+        Index of the trace, from 0.
+
+    Returns
+    -------
+    dict
+        Matplotlib keywords "ls" (`STYLES`, cycling) and "lw" (points, 2 down to 0.8).
+
+    Examples
+    --------
+    >>> style(0), style(1), style(3)
+    ({'ls': '-', 'lw': 2.0}, {'ls': '--', 'lw': 1.5}, {'ls': ':', 'lw': 0.8})
+    """
     return {"ls": STYLES[k % len(STYLES)], "lw": max(2.0 - 0.5 * k, 0.8)}
 
 
@@ -85,10 +114,34 @@ COLUMNS = 2000  # pixel columns a trace is decimated to: wider than any plot her
 def envelope(
     x: np.ndarray, y: np.ndarray, columns: int | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The points of a trace a plot can show: ``x`` (ascending) cut into ``columns`` equal
-    spans, and of each span the samples of its minimum and maximum, in their order. The line
-    drawn through them covers the same pixels as the whole trace — every peak and trough
-    stays, which striding (every n-th sample) would drop. ``columns``: COLUMNS by default."""
+    """The points of a trace a plot can show: of each of ``columns`` equal spans of ``x``, the
+    samples of its minimum and maximum, in their order.
+
+    The line drawn through them covers the same pixels as the whole trace — every peak and
+    trough stays, which striding (every n-th sample) would drop.
+
+    Parameters
+    ----------
+    x : ndarray, shape (n,)
+        Abscissae, ascending (e.g. time, s).
+    y : ndarray, shape (n,)
+        The trace, in its unit.
+    columns : int, optional
+        Number of spans; `COLUMNS` if omitted. A trace of at most 2·columns samples is
+        returned whole.
+
+    Returns
+    -------
+    x, y : ndarray, shape (m,) each
+        The samples kept, m ≤ 2·columns, in the order of ``x``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = envelope(np.arange(10.0), np.array([0, 3, 1, 2, -4, 0, 1, 5, 2, 0.0]), columns=2)
+    >>> x.tolist(), y.tolist()
+    ([1.0, 4.0, 5.0, 7.0], [3.0, -4.0, 0.0, 5.0])
+    """
     columns = columns or COLUMNS
     if y.size <= 2 * columns:
         return x, y

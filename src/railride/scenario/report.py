@@ -18,7 +18,23 @@ from railride.scenario.run import RunResult
 
 
 def write(result: RunResult, out: Path) -> Path:
-    """Write all files of ``result`` into the folder ``out`` (replaced if it exists)."""
+    """Write all files of ``result`` into the folder ``out`` (replaced if it exists).
+
+    summary.json, timeseries.nc and the plots, written to a staging folder that replaces
+    ``out`` only when complete (`railride.files.staged_folder`).
+
+    Parameters
+    ----------
+    result : RunResult
+        The run.
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    Path
+        ``out``.
+    """
     with staged_folder(out) as staging:
         write_json(staging / "summary.json", result.summary)
         result.data.to_netcdf(staging / "timeseries.nc", engine="scipy")
@@ -27,7 +43,18 @@ def write(result: RunResult, out: Path) -> Path:
 
 
 def table(result: RunResult) -> Table | Group:
-    """The passive table; with a [control] section, the active study after it."""
+    """The passive table; with a [control] section, the active study after it.
+
+    Parameters
+    ----------
+    result : RunResult
+        The run.
+
+    Returns
+    -------
+    rich.table.Table or rich.console.Group
+        What the terminal shows.
+    """
     passive = _passive_table(result)
     if "control" not in result.summary:
         return passive

@@ -46,6 +46,29 @@ DEFAULT_OUTPUTS = (
 
 @dataclass(frozen=True)
 class RunResult:
+    """A scenario's run (`run`).
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The scenario as read.
+    source : str
+        Its file.
+    vehicle : Vehicle
+        The vehicle run.
+    model : LinearModel
+        Its assembled model.
+    data : xarray.Dataset
+        The passive records (case, time) per output channel in its unit, the lead rail
+        input (m), and the active records when there is a ``[control]``.
+    summary : dict
+        What summary.json holds: comfort per channel and speed, checks, provenance.
+    controllers : tuple of str, default ()
+        Names of the active variants, in order.
+    loops : dict
+        Per linear controller: (f (Hz), {actuator: L_i(f)}).
+    """
+
     scenario: Scenario
     source: str
     vehicle: Vehicle
@@ -57,15 +80,56 @@ class RunResult:
 
 
 def run_file(path: Path, progress=None) -> RunResult:
-    """Load and run a scenario file; ``progress(text)`` is told each stage."""
+    """Load and run a scenario file.
+
+    Parameters
+    ----------
+    path : Path
+        The scenario file (TOML).
+    progress : callable, optional
+        ``progress(text)`` is told each stage.
+
+    Returns
+    -------
+    RunResult
+        The run.
+
+    Raises
+    ------
+    InputError
+        A file or value the scenario cannot run with, naming the file and the key.
+    """
     return run(load_scenario(path), str(path), progress)
 
 
 def run(
     scenario: Scenario, source: str, progress=None, vehicle: Vehicle | None = None
 ) -> RunResult:
-    """Run ``scenario``; ``vehicle``, when given, is used instead of loading ``scenario.vehicle``
-    (e.g. one loaded with parameter overrides)."""
+    """Run a scenario: vehicle → model → checks → discrete model → records → comfort.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario as read.
+    source : str
+        The scenario file, for error messages.
+    progress : callable, optional
+        ``progress(text)`` is told each stage.
+    vehicle : Vehicle, optional
+        Used instead of loading ``scenario.vehicle`` (e.g. one loaded with parameter
+        overrides).
+
+    Returns
+    -------
+    RunResult
+        The run.
+
+    Raises
+    ------
+    InputError
+        A model, output, track, timing, size or control setting the run cannot use, naming
+        the key.
+    """
     say = progress or (lambda text: None)
     say("loading the vehicle")
     vehicle = vehicle or vehicle_for(scenario.vehicle, source)
@@ -152,8 +216,27 @@ def _check_reference(scenario: Scenario, outputs: list[Output], source: str) -> 
 
 def check_size(scenario: Scenario, model: LinearModel, n_outputs: int, source: str) -> None:
     """Refuse a run whose time steps or estimated memory exceed the limits, before any work.
+
     Memory: 8 bytes per record sample; records per case: the outputs, two for the motion,
-    MEMORY_RECORDS_PER_INPUT per rail input."""
+    `MEMORY_RECORDS_PER_INPUT` per rail input.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Duration (s), time step (s), speeds and controllers.
+    model : LinearModel
+        The vehicle (its rail inputs).
+    n_outputs : int
+        Output channels recorded.
+    source : str
+        The scenario file, for error messages.
+
+    Raises
+    ------
+    InputError
+        More steps than RAILRIDE_MAX_STEPS or more MB than RAILRIDE_MAX_MEMORY_MB
+        (`railride.limits.bound`), naming ``time_step`` or ``duration``.
+    """
     dt = scenario.time_step
     steps = scenario.duration / dt + 1
     key = "time_step" if dt < FINEST_TIME_STEP else "duration"
@@ -178,6 +261,23 @@ def check_size(scenario: Scenario, model: LinearModel, n_outputs: int, source: s
 
 
 def channel_name(output: Output) -> str:
+    """The record's name of an output channel, "<name>_<quantity>".
+
+    Parameters
+    ----------
+    output : Output
+        The output.
+
+    Returns
+    -------
+    str
+        Its variable name in the dataset.
+
+    Examples
+    --------
+    >>> channel_name(Output("car_body_centre", "acceleration", "car_body"))
+    'car_body_centre_acceleration'
+    """
     return f"{output.name}_{output.quantity}"
 
 

@@ -38,6 +38,32 @@ INDICES = ("rms", "weighted_rms", "sperling_integral", "n_mv")
 
 
 class SpectralScenario(Strict):
+    """A spectral scenario file as read (module docstring).
+
+    Attributes
+    ----------
+    kind : str
+        "spectral".
+    name : str, default "spectral"
+        The scenario's name.
+    title : str, default ""
+        One line for reports.
+    vehicle : str
+        A shipped vehicle's name or a vehicle file.
+    spectrum : str
+        "family:level", e.g. "fra:5" or "german:low".
+    speeds_kmh : list of float, optional
+        The speeds (km/h), > 0; or
+    speed_range_kmh : tuple of (float, float, int), optional
+        First and last speed (km/h) and how many, evenly spaced (exactly one of the two).
+    outputs : list of str
+        Channel names as `railride frf --output`; default every floor and bogie acceleration.
+    wavelength_min, wavelength_max : float, optional
+        The band (m), inside the spectrum's validity band; the whole band if omitted.
+    speeds_ms : ndarray
+        Property: the speeds in m/s.
+    """
+
     kind: str
     name: str = Field(default="spectral", min_length=1)
     title: str = ""
@@ -74,12 +100,50 @@ class SpectralScenario(Strict):
 
 
 def load_scenario(path: Path) -> tuple[SpectralScenario, str]:
+    """Read and check a spectral scenario file.
+
+    Parameters
+    ----------
+    path : Path
+        The file (TOML).
+
+    Returns
+    -------
+    scenario : SpectralScenario
+        As read, spectrum and band checked (`checked`).
+    source : str
+        Its path.
+
+    Raises
+    ------
+    InputError
+        An unreadable file, a key missing or out of range, an unknown spectrum or a band
+        outside its validity, naming the file and the key.
+    """
     source = str(path)
     return checked(validate(SpectralScenario, read_toml(path), source), source), source
 
 
 def checked(scenario: SpectralScenario, source: str) -> SpectralScenario:
-    """``scenario`` with its spectrum and wavelength band checked; errors name ``source``."""
+    """``scenario`` with its spectrum and wavelength band checked.
+
+    Parameters
+    ----------
+    scenario : SpectralScenario
+        As read.
+    source : str
+        The scenario file, for error messages.
+
+    Returns
+    -------
+    SpectralScenario
+        ``scenario`` itself.
+
+    Raises
+    ------
+    InputError
+        An unknown spectrum or a band outside its validity, naming ``source`` and the key.
+    """
     try:
         family, level = parse_spectrum(scenario.spectrum, key="spectrum")
         spec = spectrum(family, level)
@@ -95,8 +159,27 @@ def checked(scenario: SpectralScenario, source: str) -> SpectralScenario:
 
 
 def channels(scenario: SpectralScenario, model, source: str) -> list:
-    """The outputs of the run (``outputs``, default every floor and bogie acceleration);
-    an unknown name is an InputError naming ``source`` and ``outputs``."""
+    """The outputs of the run.
+
+    Parameters
+    ----------
+    scenario : SpectralScenario
+        Its ``outputs`` (default every floor and bogie acceleration).
+    model : LinearModel
+        The vehicle.
+    source : str
+        The scenario file, for error messages.
+
+    Returns
+    -------
+    list of Output
+        The channels.
+
+    Raises
+    ------
+    InputError
+        An unknown channel name, naming ``source`` and ``outputs``.
+    """
     names = scenario.outputs or [n for n, o in vehicle_outputs(model).items() if direction_of(o)]
     try:
         return resolve_outputs(model, names, key="outputs")
@@ -105,8 +188,31 @@ def channels(scenario: SpectralScenario, model, source: str) -> list:
 
 
 def run(scenario: SpectralScenario, source: str, vehicle=None) -> dict:
-    """The summary: settings, and per speed the indices of every channel. ``vehicle``, when
-    given, is used instead of loading ``scenario.vehicle`` (a study's overrides)."""
+    """Run a spectral scenario by the frequency-domain route.
+
+    Parameters
+    ----------
+    scenario : SpectralScenario
+        The scenario, checked.
+    source : str
+        The scenario file, for error messages.
+    vehicle : Vehicle, optional
+        Used instead of loading ``scenario.vehicle`` (a study's overrides).
+
+    Returns
+    -------
+    dict
+        The summary: scenario settings, vehicle, method, spectrum (family, level, band m,
+        frequency step Hz, the unverified components) and "results": per speed and
+        channel rms (m/s²), weighted rms (m/s²), Sperling Wz (integral) and N_MV.
+
+    Raises
+    ------
+    ModelError
+        A vehicle that fails its checks (`railride.model.checks.check`).
+    InputError
+        A vehicle file that cannot be read, or an unknown channel.
+    """
     vehicle = vehicle or load(scenario.vehicle, Path(source).parent)
     model = assemble(vehicle.description)
     check(model)
@@ -142,7 +248,20 @@ def run(scenario: SpectralScenario, source: str, vehicle=None) -> dict:
 
 
 def write(summary: dict, out: Path) -> Path:
-    """summary.json and spectral.png into ``out`` (replaced; nothing half-written)."""
+    """summary.json and spectral.png into ``out`` (replaced; nothing half-written).
+
+    Parameters
+    ----------
+    summary : dict
+        What `run` returned.
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    Path
+        ``out``.
+    """
     from railride.analysis.plots import _pyplot
 
     with staged_folder(out) as staging:
@@ -171,7 +290,18 @@ def write(summary: dict, out: Path) -> Path:
 
 
 def table(summary: dict) -> Table:
-    """Per speed, the indices of the first channel with ride indices."""
+    """Per speed, the indices of the first channel with ride indices.
+
+    Parameters
+    ----------
+    summary : dict
+        What `run` returned.
+
+    Returns
+    -------
+    rich.table.Table
+        What the terminal shows.
+    """
     rows = summary["results"]
     name = next(iter(rows[0]["channels"]))
     grid = Table(
