@@ -7,7 +7,17 @@ import pkgutil
 
 import pytest
 
-PACKAGES = ("model", "engine", "comfort", "track", "control", "contact", "motion", "scenario")
+PACKAGES = (
+    "model",
+    "engine",
+    "comfort",
+    "track",
+    "control",
+    "contact",
+    "motion",
+    "scenario",
+    "studies",
+)
 
 
 def module_names(package: str) -> list[str]:

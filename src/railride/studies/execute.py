@@ -36,7 +36,29 @@ RETRIES = 2  # resubmissions of a task that raised; a task on a killed worker is
 
 @dataclass(frozen=True)
 class Outcome:
-    """What a call of `execute` did; times in s."""
+    """What a call of `execute` did.
+
+    Attributes
+    ----------
+    results : Path
+        The results.parquet written.
+    cases : int
+        Cases in the plan.
+    skipped : int
+        Finished before this call.
+    ran : int
+        Run by this call.
+    failed : int
+        Rows with status "failed" in the table.
+    tasks : int
+        Tasks submitted.
+    workers : int
+        Workers of the cluster.
+    wall_s : float
+        From the first submission to the last result (s).
+    compute_s : float
+        Summed inside the tasks (s).
+    """
 
     results: Path  # results.parquet
     cases: int  # in the plan
@@ -61,9 +83,23 @@ WORKER_MALLOC_TRIM = 256 * 2**20  # bytes: glibc keeps freed blocks below this f
 
 @contextmanager
 def cluster(scheduler: str | None = None, workers: int | None = None, processes: bool = True):
-    """A Dask client: of the cluster at ``scheduler``, or of a LocalCluster with ``workers``
-    single-threaded workers (default: one per core): processes on 127.0.0.1, or with
-    ``processes=False`` threads of this process (in-process transport, no sockets)."""
+    """A Dask client of the cluster at ``scheduler``, or of a LocalCluster.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of an existing scheduler; a LocalCluster is started if omitted.
+    workers : int, optional
+        Single-threaded workers of the LocalCluster (default: one per core).
+    processes : bool, default True
+        Worker processes on 127.0.0.1; False: threads of this process (in-process
+        transport, no sockets).
+
+    Yields
+    ------
+    distributed.Client
+        Closed, with the cluster, when the block ends.
+    """
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -108,10 +144,33 @@ def execute(
     console=None,
     task=run_task,
 ) -> Outcome:
-    """Run the cases of ``plan`` not finished in ``out`` on ``client``, or on a `cluster`
-    (``scheduler``, ``workers``) started only if there is work; write the part files,
-    results.parquet, study.json and plots. ``task`` is the function run per task
-    (signature of `run_task`)."""
+    """Run the cases of ``plan`` not finished in ``out``; write the part files,
+    results.parquet, study.json and plots (module docstring).
+
+    Parameters
+    ----------
+    plan : Plan
+        The study expanded.
+    out : Path
+        The output folder; finished cases found there are skipped.
+    client : distributed.Client, optional
+        Run on it; else on a `cluster` started only if there is work.
+    scheduler : str, optional
+        Address of an existing scheduler, for the `cluster`.
+    workers : int, optional
+        Workers of a LocalCluster.
+    timeseries : bool, default False
+        Also write each case's records as timeseries/<case>.nc.
+    console : rich.console.Console, optional
+        Where progress and warnings go (standard error by default).
+    task : callable, default run_task
+        The function run per task (signature of `run_task`).
+
+    Returns
+    -------
+    Outcome
+        Counts and times of this call.
+    """
     out = Path(out)
     parts = out / "parts"
     metrics = dict(plan.study.metrics)

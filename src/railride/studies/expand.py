@@ -40,6 +40,20 @@ SPEED_KEYS = ("speeds", "speeds_kmh")
 
 @dataclass(frozen=True)
 class Case:
+    """One case of a study: one vehicle at one speed (module docstring).
+
+    Attributes
+    ----------
+    hash : str
+        16 hex digits (`digest`), the same on every run of the same study file.
+    params : dict of str to any
+        The parameter columns of the results table.
+    speed : float or None
+        Speed (m/s); None for a speed profile or a curving case.
+    controller : str or None
+        "passive" or a controller name; None without [control].
+    """
+
     hash: str
     params: dict[str, Any]  # the parameter columns of the results table
     speed: float | None  # m/s; None for a speed profile or a curving case
@@ -48,6 +62,20 @@ class Case:
 
 @dataclass(frozen=True)
 class Group:
+    """Cases that differ only in speed (and controller): one scenario run.
+
+    Attributes
+    ----------
+    hash : str
+        16 hex digits of the group's scenario and overrides.
+    scenario : dict
+        The validated scenario, JSON-ready, with every speed and controller of its cases.
+    vehicle_overrides : dict of str to float
+        Vehicle parameters set by the study (dotted keys, SI).
+    cases : tuple of Case
+        Its cases.
+    """
+
     hash: str
     scenario: dict  # validated, JSON-ready: every speed and controller of its cases
     vehicle_overrides: dict[str, float]
@@ -56,6 +84,24 @@ class Group:
 
 @dataclass(frozen=True)
 class Plan:
+    """A study expanded and checked (`plan`).
+
+    Attributes
+    ----------
+    study : Study
+        The study file as read.
+    source : str
+        The study file.
+    scenario_source : str
+        The base scenario file; vehicle and data paths are relative to it.
+    kind : {"scenario", "curving", "spectral"}
+        The kind of the base scenario.
+    columns : tuple of str
+        Parameter columns, in order.
+    groups : tuple of Group
+        The groups; ``cases`` lists their cases in order.
+    """
+
     study: Study
     source: str  # the study file
     scenario_source: str  # the base scenario file; vehicle and data paths are relative to it
@@ -69,13 +115,46 @@ class Plan:
 
 
 def digest(obj) -> str:
-    """Stable 16-hex-digit hash of a JSON-ready object."""
+    """Stable 16-hex-digit hash of a JSON-ready object.
+
+    Parameters
+    ----------
+    obj : object
+        JSON-ready (other values hash by str); dict keys in any order.
+
+    Returns
+    -------
+    str
+        The first 16 hex digits of the SHA-256 of its canonical JSON.
+
+    Examples
+    --------
+    >>> digest({"b": 1, "a": [1, 2]}) == digest({"a": [1, 2], "b": 1})
+    True
+    """
     text = json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def plan(path: Path) -> Plan:
-    """Read a study file and expand it; every problem is an InputError naming the key."""
+    """Read a study file and expand it into checked groups and cases.
+
+    Parameters
+    ----------
+    path : Path
+        The study file (TOML).
+
+    Returns
+    -------
+    Plan
+        Every case, hashed.
+
+    Raises
+    ------
+    InputError
+        Any problem with the study, its keys, values, base scenario, vehicle or metrics,
+        or a plan beyond the limits, naming the file and the key.
+    """
     source = str(path)
     study = load_study(path)
     scenario_path = Path(path).parent / study.scenario
@@ -129,8 +208,31 @@ def _bound_cases(study: Study, source: str) -> None:
 
 
 def tasks(groups: list[Group], workers: int, task_cases: int | None = None) -> list[list[Group]]:
-    """Groups packed into tasks of about ``task_cases`` cases (default: about
-    TASKS_PER_WORKER tasks per worker); a group is never split."""
+    """Groups packed into tasks of about ``task_cases`` cases; a group is never split.
+
+    Parameters
+    ----------
+    groups : list of Group
+        In order.
+    workers : int
+        Workers of the cluster.
+    task_cases : int, optional
+        Cases per task; about `TASKS_PER_WORKER` tasks per worker if omitted.
+
+    Returns
+    -------
+    list of list of Group
+        The tasks: a task closes once it holds ``task_cases`` cases or more.
+
+    Examples
+    --------
+    Groups of 3, 1, 2 and 4 cases, 3 cases per task:
+
+    >>> groups = [Group(str(i), {}, {}, tuple(Case(f"{i}.{j}", {}, 10.0, None) for j in range(n)))
+    ...           for i, n in enumerate([3, 1, 2, 4])]
+    >>> [[g.hash for g in task] for task in tasks(groups, workers=1, task_cases=3)]
+    [['0'], ['1', '2'], ['3']]
+    """
     total = sum(len(g.cases) for g in groups)
     target = task_cases or max(1, math.ceil(total / (TASKS_PER_WORKER * max(workers, 1))))
     packed, current = [], []
@@ -317,7 +419,25 @@ def _bound_run(spec: Scenario, vehicle, scenario_path: Path) -> None:
 
 
 def speeds_keys(kind: str, speeds: list[float]) -> dict:
-    """The scenario keys that give ``speeds`` (m/s): a spectral scenario's are in km/h."""
+    """The scenario keys that give ``speeds``: a spectral scenario's are in km/h.
+
+    Parameters
+    ----------
+    kind : {"scenario", "curving", "spectral"}
+        The kind of scenario.
+    speeds : list of float
+        Speeds (m/s).
+
+    Returns
+    -------
+    dict
+        {"speeds_kmh": [km/h, …]} for a spectral scenario, else {"speeds": [m/s, …]}.
+
+    Examples
+    --------
+    >>> speeds_keys("spectral", [10.0, 20.0]), speeds_keys("scenario", [10.0])
+    ({'speeds_kmh': [36.0, 72.0]}, {'speeds': [10.0]})
+    """
     return {"speeds_kmh": [v * 3.6 for v in speeds]} if kind == "spectral" else {"speeds": speeds}
 
 

@@ -77,8 +77,24 @@ def check(
 ) -> None:
     """Raise InputError naming ``metrics.<name>`` for a path no case record can have.
 
-    ``kind``: "scenario", "curving" or "spectral"; ``channels``: the scenario's channel
-    names (None for a curving scenario)."""
+    Parameters
+    ----------
+    metrics : dict of str to str
+        Column name → path in the case record.
+    kind : {"scenario", "curving", "spectral"}
+        The kind of the base scenario.
+    channels : list of str or None
+        The scenario's channel names (None for a curving scenario).
+    control : bool
+        Whether the scenario has a [control] section.
+    source : str
+        The study file, for error messages.
+
+    Raises
+    ------
+    InputError
+        A path no record of that kind has, naming ``metrics.<name>``.
+    """
     for name, path in metrics.items():
         parts = path.split(".")
         problem = (
@@ -158,7 +174,30 @@ def _curving_problem(parts: list[str]) -> str | None:
 
 
 def extract(record: dict, path: str) -> float:
-    """The number at ``path`` in ``record``; NaN where the record has none."""
+    """The number at ``path`` in ``record``; NaN where the record has none.
+
+    A "max" part takes the largest magnitude over a list of rows.
+
+    Parameters
+    ----------
+    record : dict
+        A case record (its summary).
+    path : str
+        Dotted path: keys, list indices, "max".
+
+    Returns
+    -------
+    float
+        The value, in its record's unit.
+
+    Examples
+    --------
+    >>> record = {"results": [{"channels": {"a": {"wz": 2.1}}}, {"channels": {"a": {"wz": -2.6}}}]}
+    >>> extract(record, "results.1.channels.a.wz"), extract(record, "results.max.channels.a.wz")
+    (-2.6, 2.6)
+    >>> extract(record, "results.5.channels")
+    nan
+    """
     value: Any = record
     parts = path.split(".")
     for i, part in enumerate(parts):

@@ -13,7 +13,22 @@ MAX_LINES = 12  # more variants than this: their mean and range instead of one l
 
 
 def write(rows: list[dict], plan, folder: Path) -> list[Path]:
-    """Write the plots of the finished ``rows`` into ``folder``; returns the files."""
+    """Write the plots of the finished ``rows`` into ``folder``.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The results table's rows; those with status "ok" are plotted.
+    plan : Plan
+        The study (its columns and metrics).
+    folder : Path
+        Created if needed.
+
+    Returns
+    -------
+    list of Path
+        The files written; none without a finished row.
+    """
     ok = [r for r in rows if r["status"] == "ok"]
     if not ok:
         return []
@@ -96,7 +111,25 @@ def _words(name: str) -> str:
 
 
 def metric_label(name: str, path: str) -> str:
-    """An axis label with units for metric ``name`` (its record ``path``)."""
+    """An axis label with units for a metric.
+
+    Parameters
+    ----------
+    name : str
+        The metric's column name.
+    path : str
+        Its path in the case record.
+
+    Returns
+    -------
+    str
+        The label, e.g. "Sperling Wz floor (–)".
+
+    Examples
+    --------
+    >>> metric_label("wz_floor", "results.0.channels.a.sperling.per_line_seed001")
+    'Sperling Wz floor (–)'
+    """
     last = path.rsplit(".", 1)[-1]
     if last in (
         "per_line_seed001",

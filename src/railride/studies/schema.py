@@ -26,8 +26,33 @@ DISTRIBUTIONS: dict[str, tuple[set[str], set[str]]] = {
 
 
 class Distribution(Strict):
-    """One random draw per sample: uniform [low, high), normal (mean, std), lognormal
-    (median, sigma of the logarithm), integers [low, high] inclusive, or one of ``values``."""
+    """One random draw per sample, in the unit of the key it sets.
+
+    Attributes
+    ----------
+    distribution : {"uniform", "normal", "lognormal", "integers", "choice"}
+        Uniform [low, high), normal (mean, std), lognormal (median, sigma of the
+        logarithm), integers [low, high] inclusive, or one of ``values``.
+    low, high : float, optional
+        Bounds of "uniform" and "integers" (whole numbers for "integers"), low < high.
+    mean, std : float, optional
+        Of "normal", std > 0.
+    median, sigma : float, optional
+        Of "lognormal": the median (> 0) and the standard deviation of the logarithm (> 0).
+    values : list, optional
+        The choices of "choice", non-empty.
+
+    Raises
+    ------
+    pydantic.ValidationError
+        Parameters that do not belong to the distribution, or out of range (named by
+        `railride.files.validate` as an InputError for a file).
+
+    Examples
+    --------
+    >>> Distribution(distribution="uniform", low=20.0, high=40.0).high
+    40.0
+    """
 
     distribution: Literal["uniform", "normal", "lognormal", "integers", "choice"]
     low: float | None = None
@@ -67,20 +92,62 @@ class Distribution(Strict):
 
 
 class RandomSpec(Strict):
-    """``samples`` draws of every key in ``draws`` (Monte Carlo), from the study seed."""
+    """Monte Carlo draws from the study seed.
+
+    Attributes
+    ----------
+    samples : int
+        Number of samples (cases), ≥ 1.
+    draws : dict of str to Distribution
+        Per dotted key, its distribution; every key is drawn for every sample.
+    """
 
     samples: int = Field(ge=1)
     draws: dict[str, Distribution] = Field(min_length=1)
 
 
 class Variant(Strict):
-    """A named set of values applied together (not crossed with each other)."""
+    """A named set of values applied together (not crossed with each other).
+
+    Attributes
+    ----------
+    name : str
+        The variant's name, a column of the results.
+    set : dict of str to any
+        Per dotted key, its value (in the scenario's units).
+    """
 
     name: str = Field(min_length=1)
     set: dict[str, Any] = Field(min_length=1)
 
 
 class Study(Strict):
+    """A study file as read (module docstring).
+
+    Attributes
+    ----------
+    name : str
+        The study's name.
+    title : str, default ""
+        One line for reports.
+    scenario : str
+        The base scenario file, relative to the study file.
+    seed : int, default 0
+        Seed of the random draws.
+    set : dict of str to any
+        Values for every case, by dotted key.
+    variants : list of Variant
+        One of them per case (names unique).
+    grid : dict of str to list
+        Crossed: every combination is a case.
+    random : RandomSpec, optional
+        Monte Carlo draws.
+    metrics : dict of str to str
+        Column name → path in the run summary (`railride.studies.metrics`).
+    task_cases : int, optional
+        Cases per Dask task; automatic if omitted.
+    """
+
     name: str = Field(min_length=1)
     title: str = ""
     scenario: str  # the base scenario file, relative to the study file
@@ -104,5 +171,22 @@ class Study(Strict):
 
 
 def load_study(path: Path) -> Study:
-    """Read and validate a study file; errors name the file and key."""
+    """Read and validate a study file.
+
+    Parameters
+    ----------
+    path : Path
+        The study file (TOML).
+
+    Returns
+    -------
+    Study
+        As read.
+
+    Raises
+    ------
+    InputError
+        An unreadable file or a key missing, unknown or out of range, naming the file and
+        the key.
+    """
     return validate(Study, read_toml(path), str(path))

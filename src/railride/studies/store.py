@@ -18,7 +18,27 @@ STATUS_COLUMNS = ("status", "error", "finished_unix_s")
 
 @contextmanager
 def atomic(path: Path):
-    """Yield a temporary path beside ``path``; it replaces ``path`` if the block succeeds."""
+    """Yield a temporary path beside ``path``; it replaces ``path`` if the block succeeds.
+
+    Parameters
+    ----------
+    path : Path
+        The file to write (its folder is created).
+
+    Yields
+    ------
+    Path
+        The hidden temporary file ".<name>.<pid>.tmp", removed whatever happens.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "out" / "results.txt"
+    >>> with atomic(path) as tmp:
+    ...     _ = tmp.write_text("done")
+    >>> path.read_text(), sorted(p.name for p in path.parent.iterdir())
+    ('done', ['results.txt'])
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
@@ -31,7 +51,25 @@ def atomic(path: Path):
 
 def table(rows: list[dict], columns: list[str]) -> pa.Table:
     """Rows as an Arrow table with ``columns`` in order; a column of mixed kinds
-    (numbers and text) is stored as text."""
+    (numbers and text) is stored as text.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One dict per row; a missing key is a null.
+    columns : list of str
+        The columns, in order.
+
+    Returns
+    -------
+    pyarrow.Table
+        The table.
+
+    Examples
+    --------
+    >>> table([{"case": "a", "wz": 2.5}, {"case": "b", "wz": "n/a"}], ["case", "wz"]).to_pydict()
+    {'case': ['a', 'b'], 'wz': ['2.5', 'n/a']}
+    """
     arrays = {}
     for name in columns:
         values = [row.get(name) for row in rows]
@@ -43,24 +81,68 @@ def table(rows: list[dict], columns: list[str]) -> pa.Table:
 
 
 def write_table(rows: list[dict], columns: list[str], path: Path) -> None:
+    """Write `table` (rows, columns) as Parquet to ``path``, atomically.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One dict per row.
+    columns : list of str
+        The columns, in order.
+    path : Path
+        The Parquet file.
+    """
     with atomic(path) as tmp:
         pq.write_table(table(rows, columns), tmp)
 
 
 def write_bytes(data: bytes, path: Path) -> None:
+    """Write ``data`` to ``path``, atomically.
+
+    Parameters
+    ----------
+    data : bytes
+        The content.
+    path : Path
+        The file.
+    """
     with atomic(path) as tmp:
         tmp.write_bytes(data)
 
 
 def write_json(data: dict, path: Path) -> None:
+    """Write ``data`` as indented JSON to ``path``, atomically (other objects as str).
+
+    Parameters
+    ----------
+    data : dict
+        The content.
+    path : Path
+        The file.
+    """
     with atomic(path) as tmp:
         tmp.write_text(to_json(data, indent=2, default=str))
 
 
 def read_parts(folder: Path, warn=lambda text: None) -> dict[str, dict]:
     """The best row per case hash from the part files: a finished row over a failed one,
-    then the newer one. A part file that cannot be read (empty, cut short, not a table of
-    cases) is renamed ``*.parquet.unreadable`` and ``warn(text)`` told: its cases rerun."""
+    then the newer one.
+
+    A part file that cannot be read (empty, cut short, not a table of cases) is renamed
+    ``*.parquet.unreadable`` and ``warn(text)`` told: its cases run again.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder of the part files (``*.parquet``).
+    warn : callable, optional
+        ``warn(text)`` is told of each unreadable part file.
+
+    Returns
+    -------
+    dict of str to dict
+        Per case hash, its row (with "status", "error", "finished_unix_s").
+    """
     best: dict[str, dict] = {}
     for part in sorted(Path(folder).glob("*.parquet")):
         try:

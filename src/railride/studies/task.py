@@ -26,8 +26,28 @@ from railride.vehicles import load
 def run_task(
     groups: list[Group], kind: str, source: str, metrics: dict[str, str], timeseries: bool = False
 ) -> dict:
-    """Rows (dicts: case, group, parameters, metrics, status, error, finished_unix_s),
-    NetCDF bytes per case hash when ``timeseries``, and the compute time (s)."""
+    """Run the cases of some groups: one Dask task.
+
+    Parameters
+    ----------
+    groups : list of Group
+        The groups of the task.
+    kind : {"scenario", "curving", "spectral"}
+        The kind of the base scenario.
+    source : str
+        The base scenario file (relative paths resolve from it).
+    metrics : dict of str to str
+        Column name → path in the case record (`railride.studies.metrics.extract`).
+    timeseries : bool, default False
+        Keep each case's records as NetCDF bytes.
+
+    Returns
+    -------
+    dict
+        "rows": one dict per case (case, group, parameters, metrics, status, error,
+        finished_unix_s); "timeseries": NetCDF bytes per case hash; "compute_s" (s);
+        "worker_pid".
+    """
     start = time.perf_counter()
     rows, series = [], {}
     for group in groups:
