@@ -73,3 +73,4 @@ nav:
       - railride.motion: api/motion.md
       - railride.gui: api/gui.md
       - railride.cli: api/cli.md
+      - railride.files: api/files.md

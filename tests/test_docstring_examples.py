@@ -17,11 +17,14 @@ PACKAGES = (
     "motion",
     "scenario",
     "studies",
+    "files",
 )
 
 
 def module_names(package: str) -> list[str]:
     root = importlib.import_module(f"railride.{package}")
+    if not hasattr(root, "__path__"):  # a module (railride.files)
+        return [root.__name__]
     return [root.__name__] + [
         f"{root.__name__}.{info.name}" for info in pkgutil.iter_modules(root.__path__)
     ]

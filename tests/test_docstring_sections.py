@@ -19,7 +19,7 @@ from numpydoc.docscrape import get_doc_object
 from numpydoc.validate import Validator
 
 DOCS_API = Path(__file__).resolve().parents[1] / "docs" / "api"
-PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md")) + ["files"]  # the API pages, files.py
+PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per package or module
 
 TO_DO = [  # modules whose public functions and classes still lack these sections
     # being edited by other changes at the time (their owners write the sections)
@@ -60,7 +60,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.contact.hertz",
     "railride.contact.kik_piotrowski",
     "railride.contact.profiles",
-    "railride.files",
     "railride.fmu.export",
     "railride.fmu.slave",
     "railride.gui.access",
@@ -127,7 +126,7 @@ def missing_sections(item: object) -> list[str]:
     check = Validator(get_doc_object(item))
     if not check.raw_doc.strip():
         return ["docstring"]
-    documented = set(check.doc_all_parameters)
+    documented = {name.lstrip("*") for name in check.doc_all_parameters}
     if getattr(item, "_is_protocol", False):  # typing.Protocol: an interface, never called
         return []
     if inspect.isclass(item) and issubclass(item, enum.Enum):  # members, not a constructor

@@ -29,7 +29,16 @@ MARKER = ".railride-output"  # written into every folder railride writes
 
 class Strict(BaseModel):
     """Base of every file schema: unknown keys are refused, values are frozen, numbers are
-    finite and a boolean is not a number (TOML ``true`` is not 1.0)."""
+    finite and a boolean is not a number (TOML ``true`` is not 1.0).
+
+    Examples
+    --------
+    >>> class Run(Strict):
+    ...     speed_ms: float = Positive
+    >>> validate(Run, {"speed_ms": True}, "run.toml")
+    Traceback (most recent call last):
+    railride.errors.InputError: run.toml: speed_ms: expected a number or text, not a boolean (got true)
+    """
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
@@ -76,8 +85,24 @@ def _takes_bool(annotation) -> bool:
 
 
 def read_toml(path: Path) -> dict:
-    """Parse a TOML file; a missing, unreadable or non-UTF-8 file or a syntax error names
-    the file."""
+    """Parse a TOML file.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+
+    Returns
+    -------
+    dict
+        Its tables and values.
+
+    Raises
+    ------
+    InputError
+        A missing, unreadable or non-UTF-8 file, a folder, or a syntax error, naming the
+        file.
+    """
     try:
         with open(path, "rb") as handle:
             return tomllib.load(handle)
@@ -96,7 +121,40 @@ def read_toml(path: Path) -> dict:
 
 
 def validate(schema: type[T], data: dict, source: str, prefix: str = "") -> T:
-    """``schema`` from ``data``; the first problem becomes an InputError naming the key."""
+    """``schema`` from ``data``; the first problem becomes an InputError naming the key.
+
+    Parameters
+    ----------
+    schema : type of pydantic.BaseModel
+        The file schema (a `Strict` subclass).
+    data : dict
+        The parsed file (`read_toml`).
+    source : str
+        The file, for the message.
+    prefix : str, default ""
+        Dotted key of ``data`` within a larger file, put before the keys named.
+
+    Returns
+    -------
+    pydantic.BaseModel
+        An instance of ``schema``.
+
+    Raises
+    ------
+    InputError
+        The first problem: an unknown key (with the keys allowed there), a missing one, a
+        boolean for a number, or a value of the wrong type or range, and how many more.
+
+    Examples
+    --------
+    >>> class Run(Strict):
+    ...     speed_ms: float = Positive
+    >>> validate(Run, {"speed_ms": 3}, "run.toml")
+    Run(speed_ms=3.0)
+    >>> validate(Run, {"speed": 3}, "run.toml")
+    Traceback (most recent call last):
+    railride.errors.InputError: run.toml: speed_ms: missing; this key is required [and 1 more problem]
+    """
     try:
         return schema.model_validate(data)
     except ValidationError as exc:
@@ -140,15 +198,44 @@ NOTE_SUFFIX = "_note"  # key beside a value that held NaN or ±Infinity, saying 
 
 def to_json(data, **options) -> str:
     """``data`` as RFC 8259 JSON text, the one way railride writes JSON (files, stdout, the
-    GUI's messages). NaN and ±Infinity have no JSON form: each becomes ``null`` and the dict
-    that holds it (directly or in a list) gets a key ``<name>_note`` saying what it was
-    (e.g. a tracking time that is never reached). numpy scalars and arrays become numbers
-    and lists. ``options`` go to `json.dumps` (indent, separators, sort_keys, default)."""
+    GUI's messages).
+
+    NaN and ±Infinity have no JSON form: each becomes ``null`` and the dict that holds it
+    (directly or in a list) gets a key ``<name>_note`` saying what it was (e.g. a tracking
+    time that is never reached). numpy scalars and arrays become numbers and lists.
+
+    Parameters
+    ----------
+    data : object
+        Dicts, lists, tuples, numbers, strings, None, numpy scalars and arrays.
+    **options
+        Passed to `json.dumps` (indent, separators, sort_keys, default).
+
+    Returns
+    -------
+    str
+        The JSON text.
+
+    Examples
+    --------
+    >>> print(to_json({"t_reach": float("nan"), "peak": 1.5}))
+    {"t_reach": null, "t_reach_note": "NaN has no JSON form; written as null", "peak": 1.5}
+    """
     return json.dumps(_finite(data), allow_nan=False, **options)
 
 
 def write_json(path: Path, data, indent: int = 2) -> None:
-    """Write `to_json` of ``data`` to ``path`` with a final newline."""
+    """Write `to_json` of ``data`` to ``path`` with a final newline.
+
+    Parameters
+    ----------
+    path : Path
+        The file (replaced).
+    data : object
+        What `to_json` takes.
+    indent : int, default 2
+        Indentation.
+    """
     Path(path).write_text(to_json(data, indent=indent) + "\n")
 
 
@@ -187,9 +274,29 @@ def check_output(out: Path, *, inputs=(), force: bool = False, key: str = "--out
     """Refuse, before any work, an output folder whose writing would lose what railride did
     not write or could not be written at all; return it.
 
-    Refused: a regular file; the folder of an input file or one above it; the current
-    folder or one above it, unless it holds the marker; an existing folder with
-    files but no marker, unless ``force``; a place where no file can be created."""
+    Parameters
+    ----------
+    out : Path
+        The output folder.
+    inputs : iterable of Path, default ()
+        The command's input files.
+    force : bool, default False
+        Accept an existing folder with files but no marker.
+    key : str, default "--out"
+        The option named in errors.
+
+    Returns
+    -------
+    Path
+        ``out``.
+
+    Raises
+    ------
+    InputError
+        A regular file; the folder of an input file or one above it; the current folder or
+        one above it, unless it holds the marker; an existing folder with files but no
+        marker, unless ``force``; a place where no file can be created.
+    """
     out = Path(out)
     where = Path(os.path.abspath(out))
     if out.exists() and not out.is_dir():
@@ -245,7 +352,29 @@ def _probe_write(where: Path, key: str) -> None:
 def staged_folder(out: Path, command: str = "railride"):
     """Yield an empty folder beside ``out`` to write results into, marked as a railride
     output; when the block ends without error it replaces ``out``, otherwise it is
-    removed: nothing half-written stays."""
+    removed: nothing half-written stays.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder (its parent is created).
+    command : str, default "railride"
+        Named in the marker.
+
+    Yields
+    ------
+    Path
+        The staging folder, hidden (".<name>.*") beside ``out``.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "results"
+    >>> with staged_folder(out) as staging:
+    ...     _ = (staging / "summary.json").write_text("{}")
+    >>> sorted(p.name for p in out.iterdir())
+    ['.railride-output', 'summary.json']
+    """
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
@@ -266,7 +395,15 @@ def staged_folder(out: Path, command: str = "railride"):
 
 
 def mark(folder: Path, command: str) -> None:
-    """Write the marker that lets a later run replace ``folder``."""
+    """Write the marker that lets a later run replace ``folder``.
+
+    Parameters
+    ----------
+    folder : Path
+        An existing folder.
+    command : str
+        The command that wrote it, named in the marker.
+    """
     (Path(folder) / MARKER).write_text(
         f"Written by {command}. railride replaces or resumes this folder on the next run "
         "given it as the output; remove this file to protect the folder.\n",
