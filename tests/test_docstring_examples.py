@@ -18,6 +18,8 @@ PACKAGES = (
     "scenario",
     "studies",
     "files",
+    "vehicles",
+    "fmu",
 )
 
 

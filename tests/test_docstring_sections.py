@@ -60,8 +60,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.contact.hertz",
     "railride.contact.kik_piotrowski",
     "railride.contact.profiles",
-    "railride.fmu.export",
-    "railride.fmu.slave",
     "railride.gui.access",
     "railride.gui.alarms",
     "railride.gui.clients",
@@ -89,9 +87,7 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.scenario.curving",
     "railride.scenario.curving_report",
     "railride.scenario.schema",
-    "railride.vehicles",
     "railride.vehicles.tilting",
-    "railride.vehicles.two_bogie",
 ]
 
 

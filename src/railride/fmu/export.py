@@ -61,7 +61,17 @@ INPUT_KINDS = {  # engine input kind → (unit of a translation, of a rotation, 
 
 @dataclass(frozen=True)
 class Variable:
-    """One FMU variable: its FMI name, SI unit and description."""
+    """One FMU variable.
+
+    Attributes
+    ----------
+    name : str
+        Its FMI name (`fmi_name`).
+    unit : str
+        Its SI unit, a key of `UNITS`.
+    description : str
+        What it is.
+    """
 
     name: str
     unit: str
@@ -69,17 +79,58 @@ class Variable:
 
 
 def fmi_name(engine_name: str) -> str:
-    """FMI structured name of an engine input or output: "w:z:w1.left" → "w.z.w1.left"."""
+    """FMI structured name of an engine input or output.
+
+    Parameters
+    ----------
+    engine_name : str
+        As `StateSpace.inputs` names it.
+
+    Returns
+    -------
+    str
+        The colons turned into dots.
+
+    Examples
+    --------
+    >>> fmi_name("w:z:w1.left")
+    'w.z.w1.left'
+    """
     return engine_name.replace(":", ".")
 
 
 def default_outputs(known: dict[str, Output]) -> list[str]:
-    """The ride channels of a vehicle (accelerations and specific forces), by name."""
+    """The ride channels of a vehicle (accelerations and specific forces), by name.
+
+    Parameters
+    ----------
+    known : dict of str to Output
+        The vehicle's channels by name (`railride.analysis.sweep.vehicle_outputs`).
+
+    Returns
+    -------
+    list of str
+        Those of quantity "acceleration" or "specific_force", in order.
+    """
     return [name for name, out in known.items() if out.quantity in DEFAULT_QUANTITIES]
 
 
 def input_variables(model: LinearModel, inputs: Sequence[str]) -> list[Variable]:
-    """Unit and description of every engine input (names as `StateSpace.inputs`)."""
+    """Unit and description of every engine input.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle (its bolster inputs are rotations).
+    inputs : sequence of str
+        Engine input names as `StateSpace.inputs` ("w:rail_1_left", "f:actuator_1_left", …).
+
+    Returns
+    -------
+    list of Variable
+        One per input: m, m/s, m/s2 or N for translations and forces, rad, rad/s, rad/s2
+        for rotations.
+    """
     angles = {e.a.channel for e in model.description.elements if isinstance(e.a, MountedPoint)}
     result = []
     for name in inputs:
@@ -93,7 +144,20 @@ def input_variables(model: LinearModel, inputs: Sequence[str]) -> list[Variable]
 
 
 def output_variables(model: LinearModel, outputs: Sequence[Output]) -> list[Variable]:
-    """Unit and description of each output channel ("<name>_<quantity>")."""
+    """Unit and description of each output channel ("<name>_<quantity>").
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle (its bolster inputs are rotations).
+    outputs : sequence of Output
+        The channels.
+
+    Returns
+    -------
+    list of Variable
+        One per channel, its unit from `OUTPUT_UNITS` (reactions: N, or N.m at a bolster).
+    """
     angles = {e.a.channel for e in model.description.elements if isinstance(e.a, MountedPoint)}
     result = []
     for out in outputs:
@@ -109,7 +173,24 @@ def output_variables(model: LinearModel, outputs: Sequence[Output]) -> list[Vari
 
 
 def model_data(name: str, discrete: DiscreteModel, model: LinearModel) -> dict:
-    """What the slave reads: matrices (row-major lists), shapes, variables, units."""
+    """What the slave reads from model.json.
+
+    Parameters
+    ----------
+    name : str
+        The model's name.
+    discrete : DiscreteModel
+        The exact discrete model the FMU steps.
+    model : LinearModel
+        The vehicle (its bolster inputs are rotations).
+
+    Returns
+    -------
+    dict
+        JSON-ready: "model_name", "description", "dt" (s), "shapes", the matrices Phi,
+        Gamma, C, D, S as row-major lists, "inputs" and "outputs" (`Variable` fields) and
+        "units" (`UNITS`).
+    """
     system = discrete.system
     matrices = {
         "Phi": discrete.Phi,
@@ -132,13 +213,44 @@ def model_data(name: str, discrete: DiscreteModel, model: LinearModel) -> dict:
 
 
 def identifier(name: str) -> str:
-    """A C identifier for the model (FMI modelIdentifier): "seed-001" → "seed_001"."""
+    """A C identifier for the model (FMI modelIdentifier).
+
+    Parameters
+    ----------
+    name : str
+        The vehicle's name.
+
+    Returns
+    -------
+    str
+        Every character not a letter or digit turned into "_", prefixed "railride_" if it
+        does not start with a letter.
+
+    Examples
+    --------
+    >>> identifier("seed-001"), identifier("001")
+    ('seed_001', 'railride_001')
+    """
     text = "".join(c if c.isalnum() else "_" for c in name)
     return text if text[:1].isalpha() else f"railride_{text}"
 
 
 def check_target(out: Path, force: bool) -> None:
-    """Refuse, before any work, an --out that is not a new .fmu file in a writable folder."""
+    """Refuse, before any work, an --out that is not a new .fmu file in a writable folder.
+
+    Parameters
+    ----------
+    out : Path
+        The FMU file to write.
+    force : bool
+        Accept an existing file (replaced).
+
+    Raises
+    ------
+    InputError
+        A name not ending in .fmu, a folder, an existing file without ``force``, a missing
+        or unwritable folder, naming --out.
+    """
     if out.suffix != ".fmu":
         raise InputError("must be a file name ending in .fmu", source=str(out), key="--out")
     if out.is_dir():
@@ -153,8 +265,23 @@ def check_target(out: Path, force: bool) -> None:
 
 
 def staging_beside(out: Path) -> Path:
-    """A new empty folder beside ``out`` (the FMU is built there, then moved into place);
-    InputError naming --out when none can be made."""
+    """A new empty folder beside ``out``: the FMU is built there, then moved into place.
+
+    Parameters
+    ----------
+    out : Path
+        The FMU file to write.
+
+    Returns
+    -------
+    Path
+        The hidden folder ".<name>.*" beside it.
+
+    Raises
+    ------
+    InputError
+        None can be made, naming --out.
+    """
     try:
         return Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     except OSError as exc:
@@ -164,13 +291,53 @@ def staging_beside(out: Path) -> Path:
 
 
 def check_time_step(dt: float) -> None:
+    """Refuse a communication step that is not a finite number of seconds > 0.
+
+    Parameters
+    ----------
+    dt : float
+        The step (s).
+
+    Raises
+    ------
+    InputError
+        Naming --time-step.
+
+    Examples
+    --------
+    >>> check_time_step(0.0)
+    Traceback (most recent call last):
+    railride.errors.InputError: --time-step: must be a finite number of seconds > 0, got 0.0
+    """
     if not (math.isfinite(dt) and dt > 0):
         raise InputError(f"must be a finite number of seconds > 0, got {dt}", key="--time-step")
 
 
 def build(name: str, discrete: DiscreteModel, model: LinearModel, out: Path) -> Path:
     """Write the FMU to ``out``: built in a temporary folder beside it, then moved into
-    place, so a failure leaves nothing behind."""
+    place, so a failure leaves nothing behind.
+
+    Parameters
+    ----------
+    name : str
+        The model identifier (`identifier`).
+    discrete : DiscreteModel
+        The exact discrete model.
+    model : LinearModel
+        The vehicle (its bolster inputs are rotations).
+    out : Path
+        The FMU file (checked by `check_target`).
+
+    Returns
+    -------
+    Path
+        ``out``.
+
+    Raises
+    ------
+    InputError
+        pythonfmu missing (the [fmu] extra), or no folder can be made beside ``out``.
+    """
     try:
         from pythonfmu import FmuBuilder
     except ImportError:
@@ -213,12 +380,33 @@ def export(
     dt: float = 1e-3,
     force: bool = False,
 ) -> tuple[Path, DiscreteModel]:
-    """Export ``vehicle`` (shipped name or file) as an FMU at ``out``.
+    """Export a vehicle as an FMI 2.0 co-simulation FMU.
 
-    ``outputs``: channel names as `railride frf --output` takes them (default: the ride
-    channels, `default_outputs`); ``dt``: the fixed communication step (s). Returns the
-    path and the discrete model the FMU steps. Raises InputError naming the option at
-    fault (unknown vehicle or output, bad step, unwritable ``out``).
+    Parameters
+    ----------
+    vehicle : str
+        A shipped vehicle's name or a vehicle file.
+    out : Path
+        The FMU file (.fmu).
+    outputs : sequence of str, optional
+        Channel names as `railride frf --output` takes them; the ride channels
+        (`default_outputs`) if omitted.
+    dt : float, default 1e-3
+        The fixed communication step (s), the step of the exact discretisation.
+    force : bool, default False
+        Replace an existing ``out``.
+
+    Returns
+    -------
+    path : Path
+        ``out``.
+    discrete : DiscreteModel
+        The discrete model the FMU steps.
+
+    Raises
+    ------
+    InputError
+        Naming the option at fault: unknown vehicle or output, bad step, unwritable ``out``.
     """
     from railride.analysis.sweep import resolve_outputs, vehicle_outputs
     from railride.model.assembly import assemble

@@ -27,7 +27,15 @@ STEP_TOLERANCE = 1e-9  # relative: a communication step this close to dt is dt
 
 
 class RailrideVehicle(Fmi2Slave):
-    """A railride vehicle's linear model as an FMI 2.0 co-simulation slave."""
+    """A railride vehicle's linear model as an FMI 2.0 co-simulation slave (module
+    docstring); the FMU's importer constructs it.
+
+    Parameters
+    ----------
+    **kwargs
+        What pythonfmu's ``Fmi2Slave`` takes (instance name, resources folder, …); the
+        model is read from ``model.json`` in the resources folder.
+    """
 
     author = "railride"
 

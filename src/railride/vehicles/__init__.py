@@ -35,7 +35,27 @@ class _Header(BaseModel):
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A loaded vehicle file: its parameters, where each comes from, and its model."""
+    """A loaded vehicle file: its parameters, where each comes from, and its model.
+
+    Attributes
+    ----------
+    name : str
+        The vehicle's name.
+    title : str
+        One line for reports.
+    path : str
+        The file it was read from.
+    parameters : pydantic.BaseModel
+        The parameters in SI, of the layout's schema (e.g. `two_bogie.TwoBogieVehicle`).
+    sources : dict of str to str
+        Where each parameter comes from, by dotted key.
+    notes : tuple of str
+        Caveats, and one line per override.
+    description : ModelDescription
+        Bodies and elements, ready to assemble.
+    vertical : str, optional
+        A two-bogie-vertical file for this car's vertical motion.
+    """
 
     name: str
     title: str
@@ -48,14 +68,48 @@ class Vehicle:
 
 
 def shipped() -> list[str]:
-    """Names of the vehicle files that ship with the package."""
+    """Names of the vehicle files that ship with the package.
+
+    Returns
+    -------
+    list of str
+        Sorted, without ".toml".
+
+    Examples
+    --------
+    >>> "seed-001" in shipped()
+    True
+    """
     return sorted(
         p.name[:-5] for p in resources.files(__name__).iterdir() if p.name.endswith(".toml")
     )
 
 
 def resolve(name_or_path: str, relative_to: Path | None = None) -> Path:
-    """A shipped vehicle name, or a path (relative to ``relative_to`` if given)."""
+    """The file of a shipped vehicle name, or a path.
+
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped vehicle's name, or a file path.
+    relative_to : Path, optional
+        Folder a relative path is taken from (e.g. the scenario's).
+
+    Returns
+    -------
+    Path
+        The vehicle file.
+
+    Raises
+    ------
+    InputError
+        Neither a shipped name nor an existing file.
+
+    Examples
+    --------
+    >>> resolve("seed-001").name
+    'seed-001.toml'
+    """
     if name_or_path in shipped():
         return Path(str(resources.files(__name__) / f"{name_or_path}.toml"))
     path = Path(name_or_path)
@@ -74,8 +128,32 @@ def load(
 ) -> Vehicle:
     """Read, validate and build a vehicle; errors name the file and the key.
 
-    ``overrides`` replaces parameters by dotted key (``{"secondary.vertical_damping": 5e4}``,
-    SI); an unknown key, or a value the parameter does not accept, raises InputError."""
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped vehicle's name, or a file path (`resolve`).
+    relative_to : Path, optional
+        Folder a relative path is taken from.
+    overrides : dict of str to float, optional
+        Parameters replaced by dotted key, in SI (``{"secondary.vertical_damping": 5e4}``).
+
+    Returns
+    -------
+    Vehicle
+        Parameters, sources and the model description.
+
+    Raises
+    ------
+    InputError
+        An unreadable file, an unknown layout, a key missing or out of range, a parameter
+        without a source (or a source for none), or an unknown override key.
+
+    Examples
+    --------
+    >>> vehicle = load("seed-001", overrides={"secondary.vertical_damping": 5e4})
+    >>> vehicle.parameters.secondary.vertical_damping, vehicle.notes[-1]
+    (50000.0, 'secondary.vertical_damping = 50000.0 (override)')
+    """
     path = resolve(name_or_path, relative_to)
     source = str(path)
     data = read_toml(path)

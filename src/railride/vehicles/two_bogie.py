@@ -33,23 +33,73 @@ from railride.model.description import (
 
 
 class CarBody(Strict):
+    """[car_body] of a two-bogie-vertical file.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg).
+    roll_inertia, pitch_inertia : float
+        Moments of inertia about the CG (kg·m²).
+    """
+
     mass: float = Positive  # kg
     roll_inertia: float = Positive  # kg·m²
     pitch_inertia: float = Positive  # kg·m²
 
 
 class Bogie(Strict):
+    """[bogie] of a two-bogie-vertical file: each of the two bogies.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg).
+    roll_inertia, pitch_inertia : float
+        Moments of inertia about the CG (kg·m²).
+    """
+
     mass: float = Positive
     roll_inertia: float = Positive
     pitch_inertia: float = Positive
 
 
 class Wheelset(Strict):
+    """[wheelset] of a two-bogie-vertical file: each of the four wheelsets.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg).
+    roll_inertia : float
+        Moment of inertia about the CG (kg·m²).
+    """
+
     mass: float = Positive
     roll_inertia: float = Positive
 
 
 class Geometry(Strict):
+    """[geometry] of a two-bogie-vertical file (module docstring for the layout).
+
+    Attributes
+    ----------
+    bogie_half_spacing : float
+        L_b, half the distance between the bogie centres (m).
+    wheelbase_half : float
+        L_d, half the bogie wheelbase (m).
+    contact_half_spacing : float
+        a, half the lateral distance between the wheel–rail contact points (m).
+    primary_half_spacing, secondary_half_spacing : float
+        b1, b2, half the lateral spacing of the primary and secondary springs (m).
+    primary_lateral_below_bogie_cg : float
+        h1, the wheelset centres (primary lateral attachment) below the bogie CG (m).
+    secondary_above_bogie_cg : float
+        h2, the secondary springs above the bogie CG (m).
+    secondary_below_car_body_cg : float
+        h3, the secondary springs below the car body CG (m).
+    """
+
     bogie_half_spacing: float = Positive  # L_b, m
     wheelbase_half: float = Positive  # L_d, m
     contact_half_spacing: float = Positive  # a, m
@@ -61,7 +111,20 @@ class Geometry(Strict):
 
 
 class Suspension(Strict):
-    """Per spring (one each side of each wheelset, or of each bogie)."""
+    """[primary] or [secondary]: per spring (one each side of each wheelset, or of each
+    bogie).
+
+    Attributes
+    ----------
+    vertical_stiffness : float
+        N/m.
+    vertical_damping : float
+        N·s/m.
+    lateral_stiffness : float, default 0
+        N/m, acting with the lateral motion held (module docstring).
+    lateral_damping : float, default 0
+        N·s/m.
+    """
 
     vertical_stiffness: float = Positive  # N/m
     vertical_damping: float = NonNegative  # N·s/m
@@ -70,13 +133,47 @@ class Suspension(Strict):
 
 
 class Contact(Strict):
-    """Linearised wheel–rail normal contact, per wheel."""
+    """[contact]: linearised wheel–rail normal contact, per wheel.
+
+    Attributes
+    ----------
+    vertical_stiffness : float
+        N/m.
+    vertical_damping : float
+        N·s/m.
+    """
 
     vertical_stiffness: float = Positive  # N/m
     vertical_damping: float = NonNegative  # N·s/m
 
 
 class TwoBogieVehicle(Strict):
+    """A two-bogie-vertical vehicle file's parameters (layout "two-bogie-vertical").
+
+    Attributes
+    ----------
+    car_body : CarBody
+        The car body.
+    bogie : Bogie
+        Each bogie.
+    wheelset : Wheelset
+        Each wheelset.
+    geometry : Geometry
+        Spacings and heights.
+    primary, secondary : Suspension
+        The suspension stages.
+    contact : Contact
+        Wheel–rail contact.
+
+    Examples
+    --------
+    Wheelsets at x = L_b + L_d, L_b − L_d, −L_b + L_d, −L_b − L_d (m):
+
+    >>> from railride.vehicles import load
+    >>> load("seed-001").parameters.wheelset_x()
+    (7.4, 4.6, -4.6, -7.4)
+    """
+
     car_body: CarBody
     bogie: Bogie
     wheelset: Wheelset
@@ -94,7 +191,30 @@ BOGIE_NAMES = ("front bogie", "rear bogie")
 
 
 def build(v: TwoBogieVehicle, name: str, source: str = "") -> ModelDescription:
-    """Bodies, suspension, contact and the four secondary actuators of the vehicle."""
+    """Bodies, suspension, contact and the four secondary actuators of the vehicle.
+
+    Parameters
+    ----------
+    v : TwoBogieVehicle
+        The parameters (SI).
+    name : str
+        The model's name.
+    source : str, default ""
+        The file, for error messages.
+
+    Returns
+    -------
+    ModelDescription
+        Seven bodies (car body, two bogies, four wheelsets; 17 DOF), the springs and
+        dampers, and the actuators beside the secondary springs.
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> description = build(load("seed-001").parameters, "seed-001")
+    >>> [b.name for b in description.bodies][:3], sum(len(b.dofs) for b in description.bodies)
+    (['car_body', 'bogie_1', 'wheelset_1'], 17)
+    """
     g = v.geometry
     h1, h2, h3 = (
         g.primary_lateral_below_bogie_cg,
