@@ -158,7 +158,7 @@ class Node:
     base : MotionBase
         The motion base it drives.
     listen : str
-        "host:port" to receive VEHICLE_STATE and OPERATOR_COMMAND on
+        "host:port" (or "port", on 127.0.0.1) to receive VEHICLE_STATE and OPERATOR_COMMAND on
         (`railride.realtime.link.Endpoint`: the protocol's sequence rules).
     send : str
         "host:port" of the actuator controller (MOTION_COMMAND).
