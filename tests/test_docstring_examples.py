@@ -20,6 +20,7 @@ PACKAGES = (
     "files",
     "vehicles",
     "fmu",
+    "analysis",
 )
 
 

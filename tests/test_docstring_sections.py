@@ -28,12 +28,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.track.quasistatic",
     "railride.track.railml",
     # not written yet
-    "railride.analysis.frf",
-    "railride.analysis.loops",
-    "railride.analysis.plots",
-    "railride.analysis.ride",
-    "railride.analysis.spectral",
-    "railride.analysis.sweep",
     "railride.cli",
     "railride.cli.comfort_cmd",
     "railride.cli.contact_cmd",

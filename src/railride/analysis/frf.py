@@ -30,8 +30,22 @@ TRACK_COMPONENTS = ("vertical", "cross_level", "alignment")
 
 
 def frequency_response(system: StateSpace, f, columns=None) -> np.ndarray:
-    """H(j2πf) of ``system``, (n_outputs, n_columns, n_f), for input ``columns`` (all by
-    default) at frequencies ``f`` (Hz)."""
+    """H(j2πf) = C (j2πf·I − A)⁻¹ B + D of ``system`` (module docstring).
+
+    Parameters
+    ----------
+    system : StateSpace
+        The continuous system.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    columns : array_like of int, optional
+        The input columns; all if omitted.
+
+    Returns
+    -------
+    ndarray of complex, shape (n_outputs, n_columns, n_f)
+        Each output per unit of each input (output unit per input unit).
+    """
     f = np.asarray(f, dtype=float)
     cols = np.arange(system.B.shape[1]) if columns is None else np.asarray(columns, int)
     lam, V = np.linalg.eig(system.A)
@@ -44,7 +58,41 @@ def frequency_response(system: StateSpace, f, columns=None) -> np.ndarray:
 
 def rail_response(system: StateSpace, f) -> np.ndarray:
     """Response per unit displacement of each rail channel, its rate input included:
-    H_w + j2πf·H_ẇ, (n_outputs, n_rail_channels, n_f)."""
+    H_w + j2πf·H_ẇ.
+
+    Parameters
+    ----------
+    system : StateSpace
+        The continuous system.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+
+    Returns
+    -------
+    ndarray of complex, shape (n_outputs, n_rail_channels, n_f)
+        Output unit per m of rail displacement.
+
+    Examples
+    --------
+    Mass on a spring-damper (k = 1 MN/m, c = 2 kN·s/m, m = 1 t) on one rail: at the natural
+    frequency the transmissibility is √(1 + (k/(ω_n c))²) = 15.843.
+
+    >>> import numpy as np
+    >>> from railride.model.description import (
+    ...     Body, BodyPoint, InputPoint, ModelDescription, SpringDamper)
+    >>> from railride.model.assembly import assemble
+    >>> from railride.model.outputs import Output
+    >>> from railride.engine import state_space
+    >>> body = Body("mass", "mass", 1000.0, (1.0, 1.0, 1.0), (0.0, 0.0, 0.5), ("z",))
+    >>> spring = SpringDamper("spring", "primary", InputPoint("rail", 0.0, "left"),
+    ...                       BodyPoint("mass", (0.0, 0.0, 0.0)), (0.0, 0.0, 1.0), 1e6, 2e3)
+    >>> system = state_space(assemble(ModelDescription("m", (body,), (spring,))),
+    ...                      [Output("z", "displacement", "mass"), Output("a", "acceleration", "mass")])
+    >>> f_n = np.sqrt(1e6 / 1000.0) / (2 * np.pi)
+    >>> H = rail_response(system, [0.1, f_n])
+    >>> H.shape, np.abs(H[0, 0]).round(4).tolist()
+    ((2, 1, 2), [1.0004, 15.843])
+    """
     w, wdot = system.columns("w"), system.columns("wdot")
     H = frequency_response(system, f, np.concatenate([w, wdot]))
     jw = 2j * np.pi * np.asarray(f, dtype=float)
@@ -52,9 +100,21 @@ def rail_response(system: StateSpace, f) -> np.ndarray:
 
 
 def component_gains(model: LinearModel, rail_spacing: float = RAIL_SPACING) -> dict:
-    """Per track component, the gain (n_rail_channels,) of every rail channel and whether
-    the channel takes the component's spatial derivative (module doc). ``rail_spacing`` G
-    (m) enters the lateral car's cross-level gains."""
+    """Per track component, the gain of every rail channel (module docstring).
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle (its rail input channels).
+    rail_spacing : float, default 1.5
+        G (m), in the lateral car's cross-level gains.
+
+    Returns
+    -------
+    dict of str to tuple of 2 ndarray, shape (n_rail_channels,) each
+        Per component ("vertical", "cross_level", "alignment"): the gain of each channel
+        (m/m, or m for a channel that takes the spatial derivative) and whether it takes it.
+    """
     n = len(model.inputs)
     gains = {c: (np.zeros(n), np.zeros(n, bool)) for c in TRACK_COMPONENTS}
     d1 = None
@@ -84,7 +144,19 @@ def component_gains(model: LinearModel, rail_spacing: float = RAIL_SPACING) -> d
 class WheelsetResponse:
     """The rail response folded per wheelset position for each track component, so that a
     speed costs one phasor per wheelset: H_c = Σ_w e^(−j2πfτ_w)·(R_c,w + R'_c,w/V), R' the
-    channels that take the spatial derivative (jΩ = j2πf/V)."""
+    channels that take the spatial derivative (jΩ = j2πf/V).
+
+    Parameters
+    ----------
+    rail : ndarray of complex, shape (n_outputs, n_rail_channels, n_f)
+        `rail_response` of the model.
+    model : LinearModel
+        The vehicle (the positions x of its rail channels, m).
+    f : array_like, shape (n_f,)
+        The frequencies of ``rail`` (Hz).
+    rail_spacing : float, default 1.5
+        G (m), for `component_gains`.
+    """
 
     def __init__(self, rail: np.ndarray, model: LinearModel, f, rail_spacing: float = RAIL_SPACING):
         self.model, self.f = model, np.asarray(f, dtype=float)
@@ -108,8 +180,44 @@ class WheelsetResponse:
 
 
 def transmissibility(H: np.ndarray, f, quantity: str = "displacement") -> np.ndarray:
-    """|output displacement / input displacement| from H of a ``quantity`` (displacement,
-    velocity or acceleration) per m of input: |H|/(2πf)^k, k = 0, 1, 2."""
+    """|output displacement / input displacement| from H of a ``quantity`` per m of input:
+    |H|/(2πf)^k, k = 0, 1, 2.
+
+    Parameters
+    ----------
+    H : ndarray of complex, shape (..., n_f)
+        Response per m of input.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    quantity : {"displacement", "velocity", "acceleration"}, default "displacement"
+        What ``H`` gives.
+
+    Returns
+    -------
+    ndarray, shape (..., n_f)
+        The transmissibility (m/m); inf or NaN at f = 0 for velocity and acceleration.
+
+    Examples
+    --------
+    The acceleration response of the mass on a spring-damper gives the same
+    transmissibility as its displacement:
+
+    >>> import numpy as np
+    >>> from railride.model.description import (
+    ...     Body, BodyPoint, InputPoint, ModelDescription, SpringDamper)
+    >>> from railride.model.assembly import assemble
+    >>> from railride.model.outputs import Output
+    >>> from railride.engine import state_space
+    >>> body = Body("mass", "mass", 1000.0, (1.0, 1.0, 1.0), (0.0, 0.0, 0.5), ("z",))
+    >>> spring = SpringDamper("spring", "primary", InputPoint("rail", 0.0, "left"),
+    ...                       BodyPoint("mass", (0.0, 0.0, 0.0)), (0.0, 0.0, 1.0), 1e6, 2e3)
+    >>> system = state_space(assemble(ModelDescription("m", (body,), (spring,))),
+    ...                      [Output("z", "displacement", "mass"), Output("a", "acceleration", "mass")])
+    >>> f_n = np.sqrt(1e6 / 1000.0) / (2 * np.pi)
+    >>> H = rail_response(system, [0.1, f_n])
+    >>> transmissibility(H[1], [0.1, f_n], "acceleration").round(4).tolist()
+    [[1.0004, 15.843]]
+    """
     k = {"displacement": 0, "velocity": 1, "acceleration": 2}[quantity]
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.abs(H) / (2 * np.pi * np.asarray(f, dtype=float)) ** k

@@ -27,7 +27,25 @@ from railride.control.tilt_margins import LOWEST_HZ, N_FREQUENCIES, crossover_ma
 
 
 def frequencies(dt: float, n: int = N_FREQUENCIES) -> np.ndarray:
-    """Log grid (Hz) from `LOWEST_HZ` to below the Nyquist frequency of step ``dt`` (s)."""
+    """Log grid from `LOWEST_HZ` to below the Nyquist frequency of step ``dt``.
+
+    Parameters
+    ----------
+    dt : float
+        Step (s).
+    n : int, default `N_FREQUENCIES`
+        Points of the grid up to and with the Nyquist frequency (which is dropped).
+
+    Returns
+    -------
+    ndarray, shape (n − 1,)
+        Frequencies (Hz).
+
+    Examples
+    --------
+    >>> frequencies(0.01, 5).round(4).tolist()
+    [0.001, 0.015, 0.2236, 3.3437]
+    """
     return np.geomspace(LOWEST_HZ, 0.5 / dt, n)[:-1]
 
 
@@ -41,9 +59,24 @@ def _discrete_response(A, B, C, D, z) -> np.ndarray:
 
 
 def active_loop(d, commands: np.ndarray, form: LinearForm, f) -> np.ndarray:
-    """L(e^(j2πf·dt)) of the active suspension (module doc), (n_u, n_u, n_f): ``d`` the
-    discrete plant (`DiscreteModel`), ``commands`` its command columns, ``form`` the
-    controller reading all of ``d``'s output rows (`ActiveSuspension.linear`)."""
+    """L(e^(j2πf·dt)) of the active suspension, broken at the plant input (module docstring).
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The discrete plant.
+    commands : ndarray of int, shape (n_u,)
+        Its command columns (actuator forces).
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows (`ActiveSuspension.linear`).
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), below the Nyquist frequency.
+
+    Returns
+    -------
+    ndarray of complex, shape (n_u, n_u, n_f)
+        The loop gain matrix (N/N).
+    """
     z = np.exp(2j * np.pi * np.asarray(f, dtype=float) * d.dt)
     read = np.flatnonzero(np.any(form.Bc != 0, axis=0) | np.any(form.Dc != 0, axis=0))
     P = _discrete_response(d.Phi, d.Gamma[:, commands], d.C[read], d.D[read][:, commands], z)
@@ -52,7 +85,18 @@ def active_loop(d, commands: np.ndarray, form: LinearForm, f) -> np.ndarray:
 
 
 def sensitivity(L: np.ndarray) -> np.ndarray:
-    """S = (I + L)⁻¹ per frequency, (n, n, n_f); L (n, n, n_f) or a scalar loop (n_f,)."""
+    """Input sensitivity S = (I + L)⁻¹ per frequency.
+
+    Parameters
+    ----------
+    L : ndarray of complex, shape (n, n, n_f) or (n_f,)
+        A loop gain matrix, or a scalar loop.
+
+    Returns
+    -------
+    ndarray of complex, shape (n, n, n_f)
+        S; (1, 1, n_f) for a scalar loop.
+    """
     L = np.asarray(L)
     if L.ndim == 1:
         return (1.0 / (1.0 + L))[None, None, :]
@@ -61,19 +105,78 @@ def sensitivity(L: np.ndarray) -> np.ndarray:
 
 
 def loop_at_a_time(L: np.ndarray) -> np.ndarray:
-    """L_i = 1/S_ii − 1 for each channel (n, n_f): one loop broken, the others closed."""
+    """L_i = 1/S_ii − 1 for each channel: one loop broken, the others closed.
+
+    Parameters
+    ----------
+    L : ndarray of complex, shape (n, n, n_f)
+        The loop gain matrix.
+
+    Returns
+    -------
+    ndarray of complex, shape (n, n_f)
+        Each channel's loop gain.
+
+    Examples
+    --------
+    Decoupled loops are their own diagonal:
+
+    >>> import numpy as np
+    >>> L = np.zeros((2, 2, 1), complex)
+    >>> L[0, 0], L[1, 1] = 1.0, 3.0
+    >>> loop_at_a_time(L).real.tolist()
+    [[1.0], [3.0]]
+    """
     S = sensitivity(L)
     return 1.0 / np.einsum("iif->if", S) - 1.0
 
 
 def loop_report(f, L) -> dict:
-    """Margins of a scalar loop (`crossover_margins`) and its `sensitivity_peak`."""
+    """Margins of a scalar loop (`crossover_margins`) and its `sensitivity_peak`.
+
+    Parameters
+    ----------
+    f : ndarray, shape (n_f,)
+        Frequencies (Hz), ascending.
+    L : ndarray of complex, shape (n_f,)
+        The loop gain.
+
+    Returns
+    -------
+    dict
+        The entries of both.
+    """
     return {**crossover_margins(f, L), **sensitivity_peak(f, L)}
 
 
 def sensitivity_peak(f, L) -> dict:
-    """M_s = max |1/(1 + L)| of a scalar loop over ``f`` (Hz), where, and the margins it
-    guarantees."""
+    """M_s = max |1/(1 + L)| of a scalar loop, where, and the margins it guarantees.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    L : ndarray of complex, shape (n_f,)
+        The loop gain.
+
+    Returns
+    -------
+    dict
+        "sensitivity_peak" M_s (-) and "sensitivity_peak_hz"; for M_s > 1 also
+        "guaranteed_gain_margin_dB" = 20 log10(M_s/(M_s − 1)) and
+        "guaranteed_phase_margin_deg" = 2·asin(1/(2M_s)).
+
+    Examples
+    --------
+    For L = 2/(jω + 1)³ the guaranteed margins lie below the actual 12.04 dB and 67.6°
+    (`railride.control.tilt_margins.crossover_margins`):
+
+    >>> import numpy as np
+    >>> f = np.geomspace(1e-3, 10.0, 20001)
+    >>> peak = sensitivity_peak(f, 2.0 / (2j * np.pi * f + 1) ** 3)
+    >>> {k: round(v, 3) for k, v in peak.items()}
+    {'sensitivity_peak': 1.667, 'sensitivity_peak_hz': 0.195, 'guaranteed_gain_margin_dB': 7.959, 'guaranteed_phase_margin_deg': 34.915}
+    """
     S = np.abs(sensitivity(L)[0, 0])
     i = int(np.argmax(S))
     return _guaranteed(float(S[i]), float(np.asarray(f, dtype=float)[i]))
@@ -90,8 +193,31 @@ def _guaranteed(ms: float, at: float) -> dict:
 def active_curves(
     d, commands, form: LinearForm, names, f=None
 ) -> tuple[np.ndarray, dict, np.ndarray]:
-    """(f, {actuator: loop-at-a-time L_i(f)}, σ_max(S(f))) of the active suspension: what its
-    Bode and Nyquist diagrams draw (`railride.analysis.plots.loop`)."""
+    """What the active suspension's Bode and Nyquist diagrams draw
+    (`railride.analysis.plots.loop`).
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The discrete plant.
+    commands : ndarray of int, shape (n_u,)
+        Its command columns (actuator forces).
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows (`ActiveSuspension.linear`).
+    names : sequence of str
+        The actuators, in the order of ``commands``.
+    f : array_like, shape (n_f,), optional
+        Frequencies (Hz); `frequencies` of ``d.dt`` if omitted.
+
+    Returns
+    -------
+    f : ndarray, shape (n_f,)
+        Frequencies (Hz).
+    loops : dict of str to ndarray of complex, shape (n_f,)
+        Per actuator its loop-at-a-time L_i(f).
+    sigma : ndarray, shape (n_f,)
+        Largest singular value of S(f).
+    """
     f = frequencies(d.dt) if f is None else np.asarray(f, dtype=float)
     L = active_loop(d, commands, form, f)
     sigma = np.linalg.svd(np.moveaxis(sensitivity(L), 2, 0), compute_uv=False)[:, 0]
@@ -99,9 +225,29 @@ def active_curves(
 
 
 def active_report(d, commands, form: LinearForm, names, f=None) -> dict:
-    """Per actuator the loop-at-a-time report, the peak of σ_max(S) over all channels, and
-    the closed loop's stability from its eigenvalues (`loop_stability`); phase margins as
-    `crossover_margins` gives them (the angle from L to −1 at the gain crossover)."""
+    """Margins of the active suspension, loop at a time (phase margins as
+    `crossover_margins` gives them: the angle from L to −1 at the gain crossover).
+
+    Parameters
+    ----------
+    d : DiscreteModel
+        The discrete plant.
+    commands : ndarray of int, shape (n_u,)
+        Its command columns (actuator forces).
+    form : LinearForm
+        The controller, reading all of ``d``'s output rows (`ActiveSuspension.linear`).
+    names : sequence of str
+        The actuators, in the order of ``commands``.
+    f : array_like, shape (n_f,), optional
+        Frequencies (Hz); `frequencies` of ``d.dt`` if omitted.
+
+    Returns
+    -------
+    dict
+        "stable" (from the closed loop's eigenvalues, `loop_stability`), "channels": per
+        actuator its `loop_report` and "stable", and "input_sensitivity": the peak of
+        σ_max(S) over all channels with the margins it guarantees.
+    """
     f, loops, sigma = active_curves(d, commands, form, names, f)
     i = int(np.argmax(sigma))
     stable = loop_stability(d, commands, form).stable

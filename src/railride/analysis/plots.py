@@ -17,7 +17,26 @@ def _pyplot():
 
 
 def bode(path: Path, f, responses: dict, title: str, unit: str) -> Path:
-    """Magnitude (log-log) and phase (deg) of each {label: H} over ``f`` (Hz, f > 0 drawn)."""
+    """Magnitude (log-log) and phase (deg) of frequency responses.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file written.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz); f > 0 drawn.
+    responses : dict of str to array_like, shape (n_f,)
+        {label: H}.
+    title : str
+        The figure's title.
+    unit : str
+        Unit of |H| on the axis.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     plt = _pyplot()
     f = np.asarray(f, dtype=float)
     keep = f > 0
@@ -40,7 +59,26 @@ def bode(path: Path, f, responses: dict, title: str, unit: str) -> Path:
 
 
 def psd(path: Path, f, spectra: dict, title: str, unit: str) -> Path:
-    """One-sided PSDs {label: G} (unit²/Hz) against frequency, log-log."""
+    """One-sided PSDs against frequency, log-log.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file written.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    spectra : dict of str to array_like, shape (n_f,)
+        {label: G} (unit²/Hz); positive values drawn.
+    title : str
+        The figure's title.
+    unit : str
+        The signal's unit.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     plt = _pyplot()
     f = np.asarray(f, dtype=float)
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -60,8 +98,25 @@ def psd(path: Path, f, spectra: dict, title: str, unit: str) -> Path:
 
 
 def loop(path: Path, f, loops: dict, title: str) -> Path:
-    """Bode (|L| in dB, phase in deg) and Nyquist diagrams of each open loop {label: L(f)}
-    over ``f`` (Hz), with −1 and the unit circle marked; legends outside the axes."""
+    """Bode (|L| in dB, phase in deg) and Nyquist diagrams of open loops, with −1 and the
+    unit circle marked; legends outside the axes.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file written.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    loops : dict of str to ndarray of complex, shape (n_f,)
+        {label: L(f)}.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     plt = _pyplot()
     f = np.asarray(f, dtype=float)
     fig = plt.figure(figsize=(13, 6))

@@ -55,7 +55,29 @@ def _gain2(kind: str, name: str, f_bytes: bytes) -> np.ndarray:
 
 
 def weighted_psd(f, psd, weighting: str, variant: str = "iso8041") -> np.ndarray:
-    """|W(f)|²·G(f): the PSD after an ISO 8041-1 weighting ("Wb", "Wd", …)."""
+    """|W(f)|²·G(f): the PSD after an ISO 8041-1 weighting.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    psd : array_like, shape (..., n_f)
+        One-sided acceleration PSD G(f) ((m/s²)²/Hz).
+    weighting : str
+        "Wb", "Wd", … (`railride.comfort.weighting`).
+    variant : str, default "iso8041"
+        The weighting's variant (`railride.comfort.weighting`).
+
+    Returns
+    -------
+    ndarray, shape (..., n_f)
+        The weighted PSD ((m/s²)²/Hz); zero at f = 0.
+
+    References
+    ----------
+    ISO 8041-1:2017, Human response to vibration — Measuring instrumentation — Part 1:
+    General purpose vibration meters (the weightings).
+    """
     f = np.ascontiguousarray(f, dtype=float)
     return _gain2(f"iso:{variant}", weighting, f.tobytes()) * np.asarray(psd, dtype=float)
 
@@ -65,12 +87,56 @@ def _integral(f, psd) -> np.ndarray:
 
 
 def weighted_rms(f, psd, weighting: str, variant: str = "iso8041") -> np.ndarray:
-    """Frequency-weighted rms (m/s²) of the acceleration with PSD ``psd``."""
+    """Frequency-weighted rms a_w = √∫|W(f)|² G df of the acceleration with PSD ``psd``.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    psd : array_like, shape (..., n_f)
+        One-sided acceleration PSD G(f) ((m/s²)²/Hz).
+    weighting : str
+        "Wb", "Wd", … (`railride.comfort.weighting`).
+    variant : str, default "iso8041"
+        The weighting's variant (`railride.comfort.weighting`).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        a_w (m/s²).
+
+    References
+    ----------
+    ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to
+    whole-body vibration — Part 1: General requirements.
+    """
     return np.sqrt(_integral(f, weighted_psd(f, psd, weighting, variant)))
 
 
 def sperling_wz(f, psd, direction: str = "vertical", band=SPERLING_BAND) -> np.ndarray:
-    """Sperling Wz, integral family, from an acceleration PSD ((m/s²)²/Hz)."""
+    """Sperling Wz, integral family: (2·10⁴·∫ G B² df)^(1/6.67) over ``band``.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz).
+    psd : array_like, shape (..., n_f)
+        One-sided acceleration PSD G(f) ((m/s²)²/Hz).
+    direction : {"vertical", "lateral"}, default "vertical"
+        Which of Sperling's B weightings.
+    band : tuple of 2 floats, default (0.5, 30.0)
+        Integration band (Hz), as `railride.comfort.wz_integral`.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Wz (-).
+
+    References
+    ----------
+    E. Sperling, "Verfahren zur Beurteilung der Laufeigenschaften von Eisenbahnwagen",
+    Organ für die Fortschritte des Eisenbahnwesens, 1941 (docs/comfort-sperling.md).
+    """
     f = np.ascontiguousarray(f, dtype=float)
     inside = (f >= band[0]) & (f <= band[1])
     b2 = np.where(inside, _gain2("sperling", direction, f.tobytes()), 0.0)
@@ -84,9 +150,38 @@ def block_rms_p95(
     q: float = PERCENTILE,
     zone_blocks: int | None = ZONE_BLOCKS,
 ) -> float:
-    """The ``q`` percentile (m/s²) of the ``block``-s rms of a Gaussian record whose weighted
-    PSD is ``weighted`` (module doc), over a zone of ``zone_blocks`` blocks (None: the
-    population quantile); ``f`` uniform from 0 Hz."""
+    """The ``q`` percentile of the ``block``-s rms of a Gaussian record (module docstring).
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), uniform from 0 Hz, step ≤ 1/(2·block).
+    weighted : array_like, shape (n_f,)
+        The weighted acceleration PSD ((m/s²)²/Hz).
+    block : float, default `BLOCK_S`
+        Block length (s).
+    q : float, default 0.95
+        The percentile, as a fraction.
+    zone_blocks : int or None, default `ZONE_BLOCKS`
+        5 s blocks per zone (60: 5 min); None: the population quantile.
+
+    Returns
+    -------
+    float
+        The expected sample percentile of the block rms over a zone (m/s²).
+
+    Raises
+    ------
+    InputError
+        A grid not uniform from 0 Hz, or too coarse for the block, naming ``f``.
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation (a_P95 and N_MV). F. E. Satterthwaite, "An approximate distribution of
+    estimates of variance components", Biometrics Bulletin 2(6), 110–114, 1946 (the
+    two-moment Gamma).
+    """
     f = np.asarray(f, dtype=float)
     df = f[1] - f[0]
     if f[0] != 0.0 or not np.allclose(np.diff(f), df, rtol=1e-9, atol=0.0):
@@ -114,7 +209,37 @@ def block_rms_p95(
 
 def gamma_quantile(z, shape, scale):
     """The Gamma(shape, scale) quantile at the standard normal quantile z: Wilson–Hilferty
-    for shape ≥ 5, scipy's exact inverse below."""
+    for shape ≥ 5, scipy's exact inverse below.
+
+    Parameters
+    ----------
+    z : array_like
+        Standard normal quantiles.
+    shape : float
+        Gamma shape k (-).
+    scale : float
+        Gamma scale θ (unit of the variable).
+
+    Returns
+    -------
+    ndarray
+        F⁻¹(Φ(z)), the shape of ``z``.
+
+    References
+    ----------
+    E. B. Wilson and M. M. Hilferty, "The distribution of chi-square", Proceedings of the
+    National Academy of Sciences 17(12), 684–688, 1931.
+
+    Examples
+    --------
+    At shape 50 the cube-root form is within 3·10⁻⁵ of the exact 95th percentile:
+
+    >>> from scipy import stats
+    >>> z = stats.norm.ppf(0.95)
+    >>> exact = stats.gamma.ppf(0.95, 50.0, scale=0.02)
+    >>> bool(abs(gamma_quantile(z, 50.0, 0.02) / exact - 1) < 3e-5)
+    True
+    """
     if shape < WILSON_HILFERTY_SHAPE:
         return stats.gamma.ppf(stats.norm.cdf(z), shape, scale=scale)
     c = 1.0 / (9.0 * shape)
@@ -144,8 +269,30 @@ def _order_nodes(q: float, zone_blocks: int | None):
 def n_mv(
     f, floor_psd: dict, variant: str = "iso8041", zone_blocks: int | None = ZONE_BLOCKS
 ) -> float:
-    """N_MV estimate from the unweighted floor acceleration PSDs {axis: G} (axes "x", "y",
-    "z"; a missing axis counts as still), zones of ``zone_blocks`` 5 s blocks."""
+    """N_MV = 6·√(a_XP95² + a_YP95² + a_ZP95²) estimated from floor acceleration PSDs.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), uniform from 0 Hz.
+    floor_psd : dict of str to array_like, shape (n_f,)
+        Unweighted floor acceleration PSD ((m/s²)²/Hz) per axis "x", "y", "z"; a missing
+        axis counts as still.
+    variant : str, default "iso8041"
+        The variant of the vertical weighting Wb.
+    zone_blocks : int or None, default `ZONE_BLOCKS`
+        5 s blocks per zone (60: 5 min); None: the population quantile.
+
+    Returns
+    -------
+    float
+        N_MV (-).
+
+    References
+    ----------
+    EN 12299:2009, Railway applications — Ride comfort for passengers — Measurement and
+    evaluation.
+    """
     total = 0.0
     for axis, psd in floor_psd.items():
         name = FLOOR_WEIGHTING[axis]
@@ -157,8 +304,27 @@ def n_mv(
 def ride_indices(
     f, psd, direction: str, variant: str = "iso8041", zone_blocks: int | None = ZONE_BLOCKS
 ) -> dict:
-    """Weighted rms, Sperling Wz and the N_MV estimate of one floor acceleration along
-    ``direction`` ("y" lateral or "z" vertical), with the weighting used."""
+    """Weighted rms, Sperling Wz and the N_MV estimate of one floor acceleration.
+
+    Parameters
+    ----------
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), uniform from 0 Hz.
+    psd : array_like, shape (n_f,)
+        One-sided acceleration PSD ((m/s²)²/Hz).
+    direction : {"y", "z"}
+        Lateral or vertical.
+    variant : str, default "iso8041"
+        The variant of the vertical weighting Wb.
+    zone_blocks : int or None, default `ZONE_BLOCKS`
+        5 s blocks per zone (60: 5 min); None: the population quantile.
+
+    Returns
+    -------
+    dict
+        "rms" and "weighted_rms" (m/s²), "weighting" (its name), "sperling_integral" (-)
+        and "n_mv" (-).
+    """
     name = FLOOR_WEIGHTING[direction]
     return {
         "rms": float(np.sqrt(max(float(_integral(f, psd)), 0.0))),

@@ -24,7 +24,25 @@ TOP_HZ = 80.0  # Hz: grid ceiling when no spectrum bounds it (ISO 8041 central r
 
 def vehicle_outputs(model: LinearModel) -> dict[str, Output]:
     """The channels of `railride run` for a vertical car (scenario/run DEFAULT_OUTPUTS) or
-    of a curving run for a lateral one, by channel name "<name>_<quantity>"."""
+    of a curving run for a lateral one.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+
+    Returns
+    -------
+    dict of str to Output
+        By channel name "<name>_<quantity>".
+
+    Examples
+    --------
+    >>> from railride.vehicles import load
+    >>> from railride.model.assembly import assemble
+    >>> list(vehicle_outputs(assemble(load("seed-001").description)))[:2]
+    ['car_body_centre_displacement', 'car_body_centre_acceleration']
+    """
     if model.description.frame:
         from railride.scenario.curving import outputs_for
 
@@ -41,7 +59,27 @@ def vehicle_outputs(model: LinearModel) -> dict[str, Output]:
 
 
 def resolve_outputs(model: LinearModel, names, key: str = "output") -> list[Output]:
-    """The named channels; InputError naming ``key`` and listing the channels otherwise."""
+    """The named channels of `vehicle_outputs`.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+    names : iterable of str
+        Channel names.
+    key : str, default "output"
+        The option or key named in errors.
+
+    Returns
+    -------
+    list of Output
+        In the order of ``names``.
+
+    Raises
+    ------
+    InputError
+        An unknown name, naming ``key`` and listing the vehicle's channels.
+    """
     known = vehicle_outputs(model)
     for name in names:
         if name not in known:
@@ -52,8 +90,19 @@ def resolve_outputs(model: LinearModel, names, key: str = "output") -> list[Outp
 
 
 def components_for(model: LinearModel) -> tuple[str, ...]:
-    """Track components that drive the model: vertical level and cross level for a vertical
-    car; alignment as well for a lateral one."""
+    """Track components that drive the model.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+
+    Returns
+    -------
+    tuple of str
+        ("vertical", "cross_level") for a vertical car; with "alignment" for a lateral one
+        (a model in a moving frame).
+    """
     return (
         ("vertical", "cross_level", "alignment")
         if model.description.frame
@@ -62,8 +111,35 @@ def components_for(model: LinearModel) -> tuple[str, ...]:
 
 
 def grid(speeds, family: str | None, level=None, top: float | None = None, band=None) -> np.ndarray:
-    """Uniform grid (Hz) from 0 to the highest frequency the spectrum reaches at the fastest
-    speed (V/λ_min of ``band`` or of the spectrum), or to ``top``."""
+    """Uniform grid from 0 to the highest frequency the spectrum reaches at the fastest
+    speed, step `FREQUENCY_STEP`.
+
+    Parameters
+    ----------
+    speeds : sequence of float
+        Speeds (m/s).
+    family : str or None
+        Spectrum family; None: up to `TOP_HZ`.
+    level : int or str, optional
+        FRA class or German level.
+    top : float, optional
+        Highest frequency (Hz), instead of V_max/λ_min.
+    band : tuple of 2 floats, optional
+        (λ_min, λ_max) in m; the spectrum's if omitted.
+
+    Returns
+    -------
+    ndarray, shape (n_f,)
+        Frequencies (Hz) from 0.
+
+    Examples
+    --------
+    FRA class 5 (λ_min = 1.524 m) at up to 40 m/s: to 26.24 Hz in 0.02 Hz steps.
+
+    >>> f = grid([20.0, 40.0], "fra", 5)
+    >>> f.size, round(float(f[-1]), 2)
+    (1313, 26.24)
+    """
     if top is None:
         shortest = band[0] if band else spectrum(family, level).band[0] if family else None
         top = TOP_HZ if shortest is None else max(speeds) / shortest
@@ -71,14 +147,35 @@ def grid(speeds, family: str | None, level=None, top: float | None = None, band=
 
 
 def direction_of(output: Output) -> str | None:
-    """ "z" or "y" for a floor acceleration that ride indices apply to, else None."""
+    """The direction of a channel that ride indices apply to.
+
+    Parameters
+    ----------
+    output : Output
+        A channel.
+
+    Returns
+    -------
+    {"y", "z"} or None
+        Its direction for an acceleration or specific force along y or z, else None.
+    """
     if output.quantity in ("acceleration", "specific_force") and output.direction in ("y", "z"):
         return output.direction
     return None
 
 
 class SpectralRoute:
-    """A vehicle's outputs prepared for the spectral route on grid ``f`` (Hz)."""
+    """A vehicle's outputs prepared for the spectral route on a frequency grid.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+    outputs : list of Output
+        The channels.
+    f : array_like, shape (n_f,)
+        Frequencies (Hz), uniform from 0 for the N_MV estimate (`grid`).
+    """
 
     def __init__(self, model: LinearModel, outputs: list[Output], f):
         self.model, self.outputs, self.f = model, list(outputs), np.asarray(f, dtype=float)
@@ -116,8 +213,29 @@ class SpectralRoute:
 def sweep(
     model: LinearModel, outputs: list[Output], family: str, level, speeds, band=None
 ) -> list[dict]:
-    """Ride indices per speed (m/s): [{speed_m_s, speed_km_h, channels}, …], the track
-    between the wavelengths ``band`` (m; default the spectrum's)."""
+    """Ride indices per speed by the frequency-domain route.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle.
+    outputs : list of Output
+        The channels.
+    family : str
+        Spectrum family ("fra", "german").
+    level : int or str
+        FRA class or German level.
+    speeds : sequence of float
+        Speeds (m/s).
+    band : tuple of 2 floats, optional
+        (λ_min, λ_max) in m; the spectrum's if omitted.
+
+    Returns
+    -------
+    list of dict
+        Per speed "speed_m_s", "speed_km_h" and "channels": per channel its "units" and
+        "rms", and for floor accelerations the `ride_indices`.
+    """
     route = SpectralRoute(model, outputs, grid(speeds, family, level, band=band))
     return [
         {
