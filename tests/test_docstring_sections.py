@@ -132,6 +132,22 @@ def missing_sections(item: object) -> list[str]:
     return found
 
 
+def public_methods(module_name: str) -> list[tuple[str, object]]:
+    """The public methods (static and class methods too) that the module's public classes
+    define themselves; an interface's (typing.Protocol) and an Enum's aside."""
+    found = []
+    for class_name, cls in public_items(module_name):
+        if not inspect.isclass(cls) or getattr(cls, "_is_protocol", False):
+            continue
+        if issubclass(cls, enum.Enum):
+            continue
+        for attr, member in vars(cls).items():
+            function = getattr(member, "__func__", member)
+            if not attr.startswith("_") and inspect.isfunction(function):
+                found.append((f"{class_name}.{attr}", function))
+    return found
+
+
 @functools.cache
 def report(package: str) -> dict[str, list[str]]:
     return {
@@ -187,3 +203,56 @@ def test_the_checker_sees_what_is_missing():
     assert missing_sections(documented) == []
     assert missing_sections(procedure) == []
     assert missing_sections(lambda: 1) == ["docstring"]
+
+
+METHODS_TO_DO: list[str] = [  # modules whose public methods still lack these sections
+    "railride.analysis.frf",
+    "railride.analysis.sweep",
+    "railride.comfort.sperling",  # being edited by another change
+    "railride.control.actuator",
+    "railride.control.linear",
+    "railride.control.lqr",
+    "railride.control.pid",
+    "railride.control.plant",
+    "railride.control.servo",
+    "railride.control.skyhook",
+    "railride.control.suspension",
+    "railride.control.tilt",
+    "railride.fmu.slave",
+    "railride.model.assembly",
+    "railride.model.description",
+    "railride.model.modes",  # being edited by another change
+    "railride.motion.limits",
+    "railride.motion.node",
+    "railride.motion.safety",
+    "railride.motion.washout",
+    "railride.vehicles.two_bogie",
+]
+
+
+@functools.cache
+def method_report(package: str) -> dict[str, list[str]]:
+    return {
+        name: lacks
+        for module_name in modules(package)
+        for name, item in public_methods(module_name)
+        if (lacks := missing_sections(item))
+    }
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_public_methods_have_parameters_and_returns_sections(package):
+    lacking = {
+        name: lacks
+        for name, lacks in method_report(package).items()
+        if name.rsplit(".", 2)[0] not in TO_DO + METHODS_TO_DO
+    }
+    assert lacking == {}, "\n".join(f"{name}: {'; '.join(v)}" for name, v in lacking.items())
+
+
+def test_methods_to_do_lists_only_modules_still_to_do():
+    lacking_modules = {
+        name.rsplit(".", 2)[0] for package in PACKAGES for name in method_report(package)
+    }
+    done = sorted(set(METHODS_TO_DO) - lacking_modules)
+    assert done == [], f"complete now: take them off METHODS_TO_DO: {done}"

@@ -470,11 +470,33 @@ class Line:
 
     # ---- kilometre posts ----------------------------------------------------------
     def km(self, s: npt.ArrayLike) -> np.ndarray:
-        """Kilometre post (km) at distance ``s`` (m)."""
+        """Kilometre post at distance ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Kilometre posts (km), `start_km` + s/1000.
+        """
         return self.start_km + np.asarray(s, dtype=float) / 1000.0
 
     def s_at_km(self, km: npt.ArrayLike) -> np.ndarray:
-        """Distance s (m) of kilometre post ``km``."""
+        """Distance s of kilometre post ``km``.
+
+        Parameters
+        ----------
+        km : array_like
+            Kilometre posts (km).
+
+        Returns
+        -------
+        ndarray, shape of ``km``
+            Distances along the line (m).
+        """
         return (np.asarray(km, dtype=float) - self.start_km) * 1000.0
 
     # ---- evaluation -----------------------------------------------------------------
@@ -504,52 +526,162 @@ class Line:
         return (6.0 * c3 * u + 2.0 * c2) * inside
 
     def curvature(self, s: npt.ArrayLike) -> np.ndarray:
-        """Signed curvature κ (1/m) at ``s`` (m); > 0 turns left."""
+        """Signed curvature κ (1/m) at ``s`` (m); > 0 turns left.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            κ (1/m), positive to the left.
+        """
         _, _, i, u = self._locate(s)
         return self._poly(self._kc, i, u)
 
     def curvature_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dκ/ds (1/m²) at ``s``."""
+        """dκ/ds (1/m²) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dκ/ds (1/m²).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate(self._kc, i, u, s == sc)
 
     def curvature_rate2(self, s: npt.ArrayLike) -> np.ndarray:
-        """d²κ/ds² (1/m³) at ``s`` (zero on clothoids, a step function on Bloss curves)."""
+        """d²κ/ds² (1/m³) at ``s`` (zero on clothoids, a step function on Bloss curves).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            d²κ/ds² (1/m³).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate2(self._kc, i, u, s == sc)
 
     def radius(self, s: npt.ArrayLike) -> np.ndarray:
-        """Signed radius 1/κ (m) at ``s``; ±inf on straights (+inf for κ = 0)."""
+        """Signed radius 1/κ (m) at ``s``; ±inf on straights (+inf for κ = 0).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            1/κ (m), signed as κ; +inf where κ = 0.
+        """
         k = self.curvature(s)
         with np.errstate(divide="ignore"):
             return np.where(k == 0.0, np.inf, 1.0 / k)
 
     def cant(self, s: npt.ArrayLike) -> np.ndarray:
-        """Cant D (m) at ``s``: height of the right rail above the left rail."""
+        """Cant D (m) at ``s``: height of the right rail above the left rail.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            D (m), positive with the right rail higher.
+        """
         _, _, i, u = self._locate(s)
         return self._poly(self._dc, i, u)
 
     def cant_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dD/ds (m/m) at ``s``."""
+        """dD/ds (m/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dD/ds (m/m).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate(self._dc, i, u, s == sc)
 
     def cant_rate2(self, s: npt.ArrayLike) -> np.ndarray:
-        """d²D/ds² (1/m) at ``s``."""
+        """d²D/ds² (1/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            d²D/ds² (1/m).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate2(self._dc, i, u, s == sc)
 
     def cant_angle(self, s: npt.ArrayLike) -> np.ndarray:
-        """Cant angle φ = asin(D/G) (rad) at ``s``; the track plane rolls by −φ about +x."""
+        """Cant angle φ = asin(D/G) (rad) at ``s``; the track plane rolls by −φ about +x.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            φ (rad), the sign of D.
+        """
         return np.arcsin(self.cant(s) / self.rail_spacing)
 
     def cant_angle_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dφ/ds (rad/m) at ``s``."""
+        """dφ/ds (rad/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dφ/ds (rad/m).
+        """
         G = self.rail_spacing
         return self.cant_rate(s) / np.sqrt(G * G - self.cant(s) ** 2)
 
     def heading(self, s: npt.ArrayLike) -> np.ndarray:
-        """Heading ψ (rad) at ``s``, anticlockwise from x (ψ = 0 at s = 0)."""
+        """Heading ψ (rad) at ``s``, anticlockwise from x (ψ = 0 at s = 0).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            ψ (rad).
+        """
         s, sc, i, u = self._locate(s)
         return self._heading(s, sc, i, u)
 
@@ -559,7 +691,18 @@ class Line:
         return psi + self._poly(self._kc, i, u) * (s - sc)
 
     def position(self, s: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Plan position (x, y) (m) of the centreline at ``s``; (0, 0) at s = 0."""
+        """Plan position of the centreline at ``s``; (0, 0) at s = 0.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        x, y : ndarray, shape of ``s``
+            Plan coordinates (m), x forward at s = 0, y to the left.
+        """
         s, sc, i, u = self._locate(s)
         flat_s, flat_sc, flat_i, flat_u = (a.ravel() for a in np.broadcast_arrays(s, sc, i, u))
         x, y = np.empty(flat_s.shape), np.empty(flat_s.shape)
@@ -582,19 +725,52 @@ class Line:
         return x.reshape(np.shape(s)), y.reshape(np.shape(s))
 
     def gradient(self, s: npt.ArrayLike) -> np.ndarray:
-        """Gradient i = dz/ds (m/m) of the grade line at ``s``; piecewise constant."""
+        """Gradient i = dz/ds (m/m) of the grade line at ``s``; piecewise constant.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            i (m/m), positive rising.
+        """
         s = np.asarray(s, dtype=float)
         j = np.clip(np.searchsorted(self._g_s, s, side="right") - 1, 0, None)
         return self._g_v.take(j)
 
     def elevation(self, s: npt.ArrayLike) -> np.ndarray:
-        """Height (m) of the grade line at ``s`` relative to s = 0."""
+        """Height (m) of the grade line at ``s`` relative to s = 0.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Height (m) from s = 0.
+        """
         s = np.asarray(s, dtype=float)
         j = np.clip(np.searchsorted(self._g_s, s, side="right") - 1, 0, None)
         return self._g_z.take(j) + self._g_v.take(j) * (s - self._g_s.take(j))
 
     def speed(self, s: npt.ArrayLike) -> np.ndarray:
-        """Line speed (m/s) at ``s`` from the speed table; NaN where the line has none."""
+        """Line speed (m/s) at ``s`` from the speed table; NaN where the line has none.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Speed (m/s); NaN where the line has none.
+        """
         s = np.asarray(s, dtype=float)
         if self._v_s is None:
             return np.full(s.shape, np.nan)
@@ -603,7 +779,18 @@ class Line:
 
     def evaluate(self, s: npt.ArrayLike) -> TrackState:
         """Curvature, cant and heading (and their rates), gradient and d²D/ds² at ``s`` in
-        one search."""
+        one search.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        TrackState
+            Each field an ndarray of the shape of ``s``.
+        """
         s, sc, i, u = self._locate(s)
         inside = s == sc
         D = self._poly(self._dc, i, u)
@@ -621,7 +808,13 @@ class Line:
 
     # ---- summaries ----------------------------------------------------------------
     def curves(self) -> list[Curve]:
-        """The curves of the line: runs of elements with curvature turning the same way."""
+        """The curves of the line: runs of elements with curvature turning the same way.
+
+        Returns
+        -------
+        list of Curve
+            In order along the line (`Curve` has an example).
+        """
         out: list[Curve] = []
         run: list[tuple[float, Element, float]] = []
         for s0, e in zip(self.element_starts, self.elements, strict=True):

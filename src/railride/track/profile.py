@@ -46,10 +46,34 @@ class ZeroProfile:
     """Perfectly smooth rails."""
 
     def vertical(self, s: npt.ArrayLike) -> Pair:
+        """Rail heights at distances ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the track (m).
+
+        Returns
+        -------
+        z_left, z_right : ndarray, shape of ``s``
+            Heights of the left and right rails (m), positive up.
+        """
         z = np.zeros_like(np.asarray(s, dtype=float))
         return z, z.copy()
 
     def vertical_slope(self, s: npt.ArrayLike) -> Pair:
+        """Rail slopes at distances ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the track (m).
+
+        Returns
+        -------
+        slope_left, slope_right : ndarray, shape of ``s``
+            dz/ds of the left and right rails (m/m).
+        """
         return self.vertical(s)
 
     @property
@@ -74,9 +98,33 @@ class DiscreteDefect:
         return (values if self.left else zero, values if self.right else zero.copy())
 
     def vertical(self, s: npt.ArrayLike) -> Pair:
+        """Rail heights at distances ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the track (m).
+
+        Returns
+        -------
+        z_left, z_right : ndarray, shape of ``s``
+            Heights of the left and right rails (m), positive up.
+        """
         return self._per_rail(self._shape(s)[0])
 
     def vertical_slope(self, s: npt.ArrayLike) -> Pair:
+        """Rail slopes at distances ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the track (m).
+
+        Returns
+        -------
+        slope_left, slope_right : ndarray, shape of ``s``
+            dz/ds of the left and right rails (m/m).
+        """
         return self._per_rail(self._shape(s)[1])
 
 

@@ -143,7 +143,18 @@ class Spectrum:
         )
 
     def psd(self, omega: npt.ArrayLike) -> np.ndarray:
-        """One-sided PSD (m²/(rad/m)) at spatial angular frequencies ``omega`` (rad/m)."""
+        """One-sided PSD at spatial angular frequencies ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Ω = 2π/λ (rad/m).
+
+        Returns
+        -------
+        ndarray, shape of ``omega``
+            S(Ω) (m²/(rad/m)); inf at Ω = 0 for the FRA vertical and alignment spectra.
+        """
         w2 = np.asarray(omega, dtype=float) ** 2
         if self.family == "fra":
             a_v, a_a, omega_s = FRA_CLASSES[self.level]
@@ -168,7 +179,20 @@ class Spectrum:
     def check_band(
         self, wavelength_min: float, wavelength_max: float, key: str = "wavelength"
     ) -> None:
-        """InputError unless λ_min < λ_max lie inside the spectrum's validity band."""
+        """Refuse a wavelength band outside the spectrum's validity band.
+
+        Parameters
+        ----------
+        wavelength_min, wavelength_max : float
+            λ_min < λ_max (m).
+        key : str, default "wavelength"
+            The key named in errors.
+
+        Raises
+        ------
+        InputError
+            Not 0 < λ_min < λ_max, or a band outside `band`, naming ``key``.
+        """
         lo, hi = self.band
         if not 0 < wavelength_min < wavelength_max:
             raise InputError(
@@ -183,7 +207,18 @@ class Spectrum:
             )
 
     def variance(self, wavelength_min: float, wavelength_max: float) -> float:
-        """∫ S dΩ (m²) over the band between the two wavelengths (m)."""
+        """∫ S dΩ over the band between two wavelengths.
+
+        Parameters
+        ----------
+        wavelength_min, wavelength_max : float
+            The band (m).
+
+        Returns
+        -------
+        float
+            The variance (m²) of the irregularity in the band.
+        """
         from scipy.integrate import quad  # here: scipy.integrate costs `import railride.track` 1 s
 
         w_lo, w_hi = 2 * np.pi / wavelength_max, 2 * np.pi / wavelength_min
