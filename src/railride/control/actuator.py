@@ -65,7 +65,24 @@ class Actuators:
         return 1.0 / (2 * np.pi * self.bandwidth_hz)
 
     def limit(self, command: np.ndarray, stroke: np.ndarray):
-        """Applied commands (N) and which ones were saturated or cut at the end of travel."""
+        """Applied commands and which ones were saturated or cut at the end of travel.
+
+        Parameters
+        ----------
+        command : ndarray, shape (n,)
+            Commanded forces (N).
+        stroke : ndarray, shape (n,)
+            Measured strokes (m, from static).
+
+        Returns
+        -------
+        applied : ndarray, shape (n,)
+            Forces (N), outward commands at an end cut to zero, then clipped to the limit.
+        saturated : ndarray of bool, shape (n,)
+            Where |command| reached the force limit (after the cut).
+        cut : ndarray of bool, shape (n,)
+            Where the end-of-travel cut acted.
+        """
         outward = ((stroke >= self.stroke_limit) & (command > 0)) | (
             (stroke <= -self.stroke_limit) & (command < 0)
         )

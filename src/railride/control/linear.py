@@ -52,19 +52,54 @@ class LinearForm:
 
     @classmethod
     def static(cls, gain: np.ndarray) -> LinearForm:
-        """u = gain · m, no internal state."""
+        """u = gain · m, no internal state.
+
+        Parameters
+        ----------
+        gain : array_like, shape (n_u, n_m)
+            Command units per measured unit (a scalar or 1-D row is made 2-D).
+
+        Returns
+        -------
+        LinearForm
+            With n_c = 0.
+        """
         gain = np.atleast_2d(gain)
         p, m = gain.shape
         return cls(np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)), gain)
 
     @classmethod
     def per_channel(cls, Ac, Bc, Cc, Dc, n: int) -> LinearForm:
-        """``n`` independent copies of a single-channel controller."""
+        """``n`` independent copies of a single-channel controller.
+
+        Parameters
+        ----------
+        Ac, Bc, Cc, Dc : ndarray
+            The single-channel controller's matrices.
+        n : int
+            Number of channels.
+
+        Returns
+        -------
+        LinearForm
+            Block-diagonal (Kronecker products with the identity).
+        """
         eye = np.eye(n)
         return cls(*(np.kron(eye, M) for M in (Ac, Bc, Cc, Dc)))
 
     def reading(self, selection: np.ndarray) -> LinearForm:
-        """The same controller reading m = selection · y (selection: rows of y)."""
+        """The same controller reading m = selection · y.
+
+        Parameters
+        ----------
+        selection : ndarray, shape (n_m, n_y)
+            Picks (or combines) the rows of y the controller reads.
+
+        Returns
+        -------
+        LinearForm
+            Reading y.
+        """
         return LinearForm(self.Ac, self.Bc @ selection, self.Cc, self.Dc @ selection)
 
 
@@ -115,6 +150,13 @@ class LoopStability:
         return bool(np.abs(self.eigenvalues).max() <= 1.0 + MARGINAL)
 
     def describe(self) -> str:
+        """The worst eigenvalue μ, its modulus and its continuous rate s = ln(μ)/dt, in words.
+
+        Returns
+        -------
+        str
+            E.g. "eigenvalue μ = … (|μ| = …), s = … 1/s (… Hz)".
+        """
         mu = self.worst
         s = np.log(mu) / self.dt
         return (

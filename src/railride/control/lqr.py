@@ -204,21 +204,58 @@ class LQR:
         self.reset()
 
     def reset(self) -> None:
+        """The previous command cleared."""
         self._last = np.zeros(len(self.commands))
 
     def step(self, measured: np.ndarray, dt: float) -> np.ndarray:
+        """u[k] = −K x̂[k], x̂[k] = Φ x[k−1] + Γ u[k−1] (module docstring).
+
+        Parameters
+        ----------
+        measured : ndarray, shape (n_measurements,)
+            The measurements of the previous step, in the order of ``measurements``.
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        ndarray, shape (n_commands,)
+            Commands (N), unclipped (the actuators clip them).
+        """
         predicted = self.Phi @ measured + self.Gamma @ self._last
         u = -self.design.K @ predicted
         self._last = np.clip(u, -self.limit, self.limit)  # what the actuator will apply
         return u
 
     def linear(self, dt: float) -> LinearForm:
-        """c = u[k−1]: c' = u = −KΓ c − KΦ m."""
+        """c = u[k−1]: c' = u = −KΓ c − KΦ m.
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        LinearForm
+            The controller without the clip of its previous command.
+        """
         KG, KP = self.design.K @ self.Gamma, self.design.K @ self.Phi
         return LinearForm(-KG, -KP, -KG, -KP)
 
     def affine(self, dt: float) -> AffineLaw:
-        """The law for the compiled loop: c = the clipped previous command."""
+        """The law for the compiled loop: c = the clipped previous command.
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        AffineLaw
+            Anti-windup through the identity, output limit the force limit.
+        """
         p, m = self.design.K.shape[0], len(self.measurements)
         return AffineLaw(
             self.linear(dt), np.eye(p), np.zeros((p, m)), self.limit, returns_limited=False

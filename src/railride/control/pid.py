@@ -94,6 +94,7 @@ class PID:
         self.reset()
 
     def reset(self) -> None:
+        """Integrals, derivative filters and the previous error cleared."""
         n = len(self.commands)
         self.integral, self.derivative = np.zeros(n), np.zeros(n)
         self._last_error: np.ndarray | None = None
@@ -127,7 +128,18 @@ class PID:
 
     def linear(self, dt: float) -> LinearForm:
         """The unsaturated controller as c' = Ac c + Bc y, u = Cc c + Dc y (r = 0);
-        c = [I, D, e_prev] per channel."""
+        c = [I, D, e_prev] per channel.
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        LinearForm
+            Reading the measurements (its saturation left out).
+        """
         a = math.exp(-dt / self.filter_time) if self.kd else 0.0
         b = self.kd * (1 - a) / dt if self.kd else 0.0
         # per channel: u = I + a D − b e_prev + (Kp + b) e,  e = −y
@@ -139,7 +151,18 @@ class PID:
 
     def affine(self, dt: float) -> AffineLaw | None:
         """The law for the compiled loop: the linear form, back-calculation into the
-        integral, the previous error started at the first error; None with a setpoint."""
+        integral, the previous error started at the first error; None with a setpoint.
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        AffineLaw or None
+            The law; None with a non-zero setpoint (not a linear form of the measurements).
+        """
         if self.setpoint:
             return None
         track = dt / self.tracking_time if 0 < self.tracking_time < math.inf else 0.0

@@ -82,11 +82,33 @@ class Plant:
     n_recorded: int  # the first rows are the scenario's channels
 
     def rows(self, names) -> np.ndarray:
-        """Indices of the named output rows."""
+        """Indices of the named output rows.
+
+        Parameters
+        ----------
+        names : iterable of str
+            Names of `outputs`.
+
+        Returns
+        -------
+        ndarray of int, shape (n,)
+            Their rows.
+        """
         return np.array([self.outputs.index(n) for n in names], dtype=int)
 
     def signal(self, kind: str) -> tuple[str, ...]:
-        """Names of one kind of signal for every actuator, e.g. signal("stroke")."""
+        """Names of one kind of signal for every actuator, e.g. signal("stroke").
+
+        Parameters
+        ----------
+        kind : str
+            "stroke", "stroke_rate", "force", "car_body_velocity", …
+
+        Returns
+        -------
+        tuple of str
+            "<kind>:<actuator>" per actuator.
+        """
         return tuple(f"{kind}:{a}" for a in self.actuators)
 
     @property

@@ -122,7 +122,22 @@ class TiltServo:
         return dict(zip(("angle", "rate", "torque"), (int(c) for c in self.counts), strict=True))
 
     def step(self, command: float, torques) -> tuple[np.ndarray, np.ndarray]:
-        """Advance one step with ``command`` (rad) and the latest bolster loads (N·m)."""
+        """Advance one step with the tilt command and the latest bolster loads.
+
+        Parameters
+        ----------
+        command : float
+            Tilt command (rad).
+        torques : array_like, shape (n,)
+            Loads on the bolsters (N·m).
+
+        Returns
+        -------
+        angle : ndarray, shape (n,)
+            Bolster angles (rad) at the next instant.
+        rate : ndarray, shape (n,)
+            Their rates (rad/s).
+        """
         servo_step(
             self.params, self.state, self.counts, float(command), np.asarray(torques, dtype=float)
         )

@@ -76,6 +76,20 @@ class Skyhook:
         """No internal state."""
 
     def step(self, measured: np.ndarray, dt: float) -> np.ndarray:
+        """Forces −c_sky·v from the car body velocities (module docstring).
+
+        Parameters
+        ----------
+        measured : ndarray, shape (n_measurements,)
+            The measurements of the previous step, in the order of ``measurements``.
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        ndarray, shape (n_commands,)
+            Forces (N); with the passive limit zero where the damper could not give them, and at most max_damping·|stroke rate|.
+        """
         n = len(self.commands)
         v = np.asarray(measured[:n], dtype=float)
         force = -self.c_sky * v
@@ -88,13 +102,35 @@ class Skyhook:
         return force
 
     def linear(self, dt: float) -> LinearForm | None:
-        """u = −c_sky v; None with the passive limit (not linear)."""
+        """u = −c_sky v; None with the passive limit (not linear).
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        LinearForm or None
+            The static gain −c_sky·I (N·s/m).
+        """
         if self.passive_limit:
             return None
         return LinearForm.static(-self.c_sky * np.eye(len(self.commands)))
 
     def affine(self, dt: float) -> AffineLaw | None:
-        """The law for the compiled loop; None with the passive limit (not linear)."""
+        """The law for the compiled loop; None with the passive limit (not linear).
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        AffineLaw or None
+            The linear form with no state and no output limit.
+        """
         form = self.linear(dt)
         if form is None:
             return None

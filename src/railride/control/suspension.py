@@ -64,6 +64,7 @@ class ActiveSuspension:
         self.reset()
 
     def reset(self) -> None:
+        """The inner controller reset, the noise generator seeded again, the records cleared."""
         self.inner.reset()
         self._rng = np.random.default_rng(self.seed)
         self.saturated: list[np.ndarray] = []
@@ -71,6 +72,20 @@ class ActiveSuspension:
         self.demanded: list[np.ndarray] = []
 
     def step(self, measured: np.ndarray, dt: float) -> np.ndarray:
+        """Noise added, the inner controller stepped, its demand limited by the actuators.
+
+        Parameters
+        ----------
+        measured : ndarray, shape (n_measurements,)
+            The measurements of the previous step, in the order of ``measurements``.
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        ndarray, shape (n_commands,)
+            The applied forces (N).
+        """
         if self._std.any():
             measured = measured + self._std * self._rng.standard_normal(self._std.size)
         n = len(self.inner.measurements)
@@ -86,7 +101,26 @@ class ActiveSuspension:
     ) -> np.ndarray | None:
         """The whole record in the compiled loop (`railride.control.affine_loop`), the
         same arithmetic as ``step`` (noise drawn in the same order), if the inner
-        controller has an affine law; else None. ``u`` gets the applied commands."""
+        controller has an affine law.
+
+        Parameters
+        ----------
+        discrete : DiscreteModel
+            The plant.
+        u : ndarray, shape (n_inputs, n_t)
+            The plant's inputs; the commanded columns get the applied forces (N).
+        measured : ndarray of int
+            Output rows read: the inner controller's, then the strokes.
+        commanded : ndarray of int, shape (n_commands,)
+            The force command columns.
+        xi0 : ndarray, shape (n_states,)
+            Initial shifted state.
+
+        Returns
+        -------
+        ndarray, shape (n_outputs, n_t) or None
+            All the plant's outputs; None without an affine law.
+        """
         law = getattr(self.inner, "affine", lambda dt: None)(discrete.dt)
         if law is None:
             return None
@@ -112,7 +146,18 @@ class ActiveSuspension:
         return y
 
     def linear(self, dt: float) -> LinearForm | None:
-        """The inner controller's linear form reading the plant's rows, if it has one."""
+        """The inner controller's linear form reading the plant's rows, if it has one.
+
+        Parameters
+        ----------
+        dt : float
+            The loop's step (s).
+
+        Returns
+        -------
+        LinearForm or None
+            Reading all the plant's output rows (`LinearForm.reading`).
+        """
         form = getattr(self.inner, "linear", lambda dt: None)(dt)
         if form is None:
             return None

@@ -181,10 +181,30 @@ class TiltController:
             self.buffer = np.zeros(size)
 
     def reset(self) -> None:
+        """Filters, the nulling integral and the precedence delay line cleared."""
         self.state = np.zeros(6)  # two filters (z1, z2), the nulling integral, the step count
         self.buffer[:] = 0.0
 
     def step(self, measured, dt: float) -> np.ndarray:
+        """The tilt command for this step (`tilt_step`).
+
+        Parameters
+        ----------
+        measured : array_like, shape (n_measurements,)
+            The strategy's signals (`MEASUREMENTS`).
+        dt : float
+            Step (s), the one the controller was built for.
+
+        Returns
+        -------
+        ndarray, shape (1,)
+            The bolster tilt command (rad).
+
+        Raises
+        ------
+        ValueError
+            Another step than the controller's.
+        """
         if dt != self.dt:
             raise ValueError(f"built for dt = {self.dt} s, stepped with {dt} s")
         m = np.zeros(2)
@@ -277,10 +297,25 @@ class TiltSystem:
         self._n_ctrl = len(controller.measurements)
 
     def reset(self) -> None:
+        """The controller and the servos reset."""
         self.controller.reset()
         self.servo.reset()
 
     def step(self, measured, dt: float) -> np.ndarray:
+        """The bolster inputs at this instant, then the controller and servos advanced.
+
+        Parameters
+        ----------
+        measured : array_like, shape (n_measurements,)
+            The controller's signals, then the bolster torques (N·m).
+        dt : float
+            Step (s).
+
+        Returns
+        -------
+        ndarray, shape (2·n_bolsters,)
+            θ1 (rad), θ̇1 (rad/s), θ2, θ̇2, … in the order of ``commands``.
+        """
         out = np.column_stack([self.servo.angle, self.servo.rate]).ravel()
         command = float(self.controller.step(measured[: self._n_ctrl], dt)[0])
         self.servo.step(command, measured[self._n_ctrl :])
@@ -292,8 +327,26 @@ class TiltSystem:
         The measurements are the track-driven records ``y_exo`` (n_measured, n_t) plus
         the response to the commands (plant output ``rows[i]``, or None for a signal
         outside the plant); step k reads the measurements of step k − 1, as
-        `railride.control.run_closed_loop` does. Returns the commands (n_commands, n_t)
-        and the command-driven part of every plant output (n_outputs, n_t)."""
+        `railride.control.run_closed_loop` does.
+
+        Parameters
+        ----------
+        discrete : DiscreteModel
+            The car (linear).
+        y_exo : ndarray, shape (n_measured, n_t)
+            The track-driven measurements.
+        rows : sequence of int or None
+            The plant output row of each measurement, None outside the plant.
+        commanded : ndarray of int, shape (2·n_bolsters,)
+            The bolster input columns.
+
+        Returns
+        -------
+        commands : ndarray, shape (n_commands, n_t)
+            The bolster angles (rad) and rates (rad/s).
+        y_cmd : ndarray, shape (n_outputs, n_t)
+            The command-driven part of every plant output.
+        """
         self.reset()
         live = np.array([r is not None for r in rows])
         rows_all = np.array([r if r is not None else 0 for r in rows], dtype=np.int64)
