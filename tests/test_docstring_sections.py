@@ -206,18 +206,8 @@ def test_the_checker_sees_what_is_missing():
 
 
 METHODS_TO_DO: list[str] = [  # modules whose public methods still lack these sections
-    "railride.analysis.frf",
-    "railride.analysis.sweep",
     "railride.comfort.sperling",  # being edited by another change
-    "railride.fmu.slave",
-    "railride.model.assembly",
-    "railride.model.description",
     "railride.model.modes",  # being edited by another change
-    "railride.motion.limits",
-    "railride.motion.node",
-    "railride.motion.safety",
-    "railride.motion.washout",
-    "railride.vehicles.two_bogie",
 ]
 
 

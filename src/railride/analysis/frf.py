@@ -172,7 +172,20 @@ class WheelsetResponse:
             self.parts[component] = (plain, slope * jw)
 
     def response(self, component: str, speed: float) -> np.ndarray:
-        """H of every output per m of ``component`` at ``speed`` (m/s), (n_outputs, n_f)."""
+        """H of every output per m of a track component at a speed.
+
+        Parameters
+        ----------
+        component : {"vertical", "cross_level", "alignment"}
+            The track component.
+        speed : float
+            Speed (m/s).
+
+        Returns
+        -------
+        ndarray of complex, shape (n_outputs, n_f)
+            Output unit per m of the component.
+        """
         plain, slope = self.parts[component]
         tau = (self.positions.max() - self.positions) / speed
         phasor = np.exp(-2j * np.pi * tau[:, None] * self.f[None, :])

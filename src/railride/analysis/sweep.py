@@ -183,7 +183,20 @@ class SpectralRoute:
         self.track = WheelsetResponse(rail_response(self.system, self.f), model, self.f)
 
     def response(self, component: str, speed: float) -> np.ndarray:
-        """H of every output per m of ``component`` at ``speed`` (m/s), (n_outputs, n_f)."""
+        """H of every output per m of a track component at a speed.
+
+        Parameters
+        ----------
+        component : {"vertical", "cross_level", "alignment"}
+            The track component.
+        speed : float
+            Speed (m/s).
+
+        Returns
+        -------
+        ndarray of complex, shape (n_outputs, n_f)
+            Output unit per m of the component.
+        """
         return self.track.response(component, speed)
 
     @property
@@ -191,14 +204,47 @@ class SpectralRoute:
         return components_for(self.model)
 
     def psd(self, family: str, level, speed: float, band=None) -> np.ndarray:
-        """Auto-PSDs of the outputs (units²/Hz), (n_outputs, n_f), the track between the
-        wavelengths ``band`` (m; default the spectrum's)."""
+        """Auto-PSDs of the outputs on a track spectrum at a speed.
+
+        Parameters
+        ----------
+        family : str
+            Spectrum family ("fra", "german").
+        level : int or str
+            FRA class or German level.
+        speed : float
+            Speed (m/s).
+        band : tuple of 2 floats, optional
+            (λ_min, λ_max) in m; the spectrum's if omitted.
+
+        Returns
+        -------
+        ndarray, shape (n_outputs, n_f)
+            One-sided PSDs ((output unit)²/Hz).
+        """
         spectra = {c: spectrum(family, level, c) for c in self.components}
         responses = {c: self.response(c, speed) for c in spectra}
         return auto_psd(output_psd(responses, spectra, speed, self.f, band))
 
     def indices(self, family: str, level, speed: float, band=None) -> dict:
-        """Per channel: rms, and for floor accelerations the ride indices (`ride_indices`)."""
+        """Per channel: rms, and for floor accelerations the ride indices (`ride_indices`).
+
+        Parameters
+        ----------
+        family : str
+            Spectrum family ("fra", "german").
+        level : int or str
+            FRA class or German level.
+        speed : float
+            Speed (m/s).
+        band : tuple of 2 floats, optional
+            (λ_min, λ_max) in m; the spectrum's if omitted.
+
+        Returns
+        -------
+        dict of str to dict
+            Per channel "<name>_<quantity>": "units", "rms" and the ride indices.
+        """
         S = self.psd(family, level, speed, band)
         result = {}
         for out, G in zip(self.outputs, S, strict=True):

@@ -78,9 +78,24 @@ class RailrideVehicle(Fmi2Slave):
             )
 
     def exit_initialization_mode(self):
+        """At rest where the inputs are as set: ξ = −S u."""
         self.xi = -self.S @ self.u
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        """ξ ← Φ ξ + Γ u over one step of exactly dt.
+
+        Parameters
+        ----------
+        current_time : float
+            t_k (s).
+        step_size : float
+            The communication step (s); must be dt (to 1e-9 relative).
+
+        Returns
+        -------
+        bool
+            False (an error logged) for another step size.
+        """
         if abs(step_size - self.dt) > STEP_TOLERANCE * self.dt:
             self.log(
                 f"communication step {step_size!r} s: this FMU steps at dt = {self.dt!r} s only",
@@ -91,7 +106,18 @@ class RailrideVehicle(Fmi2Slave):
         return True
 
     def to_xml(self, model_options=None) -> Element:
-        """The model description with SI unit definitions and each variable's unit."""
+        """The model description with SI unit definitions and each variable's unit.
+
+        Parameters
+        ----------
+        model_options : dict, optional
+            pythonfmu's model options.
+
+        Returns
+        -------
+        xml.etree.ElementTree.Element
+            The modelDescription root.
+        """
         root = super().to_xml(model_options or {})
         definitions = Element("UnitDefinitions")
         for name, exponents in self.units.items():

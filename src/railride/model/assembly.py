@@ -118,10 +118,33 @@ class LinearModel:
         return B
 
     def dof_index(self, name: str) -> int:
+        """The index in q of a coordinate.
+
+        Parameters
+        ----------
+        name : str
+            "body.dof", e.g. "car_body.z".
+
+        Returns
+        -------
+        int
+            Its position in `dofs`.
+
+        Raises
+        ------
+        ValueError
+            A coordinate the model does not have.
+        """
         return self.dofs.index(name)
 
     def gravity_load(self) -> np.ndarray:
-        """Generalised force of gravity (N, N·m): −m g on every free vertical coordinate."""
+        """Generalised force of gravity: −m g on every free vertical coordinate.
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            N on translations, N·m on rotations (zero there).
+        """
         load = np.zeros(self.ndof)
         for body in self.description.bodies:
             if "z" in body.dofs:
@@ -131,16 +154,53 @@ class LinearModel:
     def point_row(
         self, body: str, at: npt.ArrayLike, direction: str | tuple[float, float, float]
     ) -> np.ndarray:
-        """Row D with D·q = displacement (m) of point ``at`` on ``body`` along ``direction``."""
+        """Row D with D·q = displacement of point ``at`` on ``body`` along ``direction``.
+
+        Parameters
+        ----------
+        body : str
+            The body's name.
+        at : array_like, shape (3,)
+            The point (m, vehicle frame).
+        direction : {"x", "y", "z"} or tuple of 3 floats
+            An axis, or a direction (made a unit vector).
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            Metres per unit of each coordinate (m/m, m/rad).
+        """
         x, y, z = (float(v) for v in np.asarray(at, dtype=float))
         return _point_row(self, BodyPoint(body, (x, y, z)), unit(direction))
 
     def element_row(self, element_name: str) -> np.ndarray:
-        """Row D with D·q = elongation (m) of the named element when inputs are zero."""
+        """Row D with D·q = elongation of the named element when inputs are zero.
+
+        Parameters
+        ----------
+        element_name : str
+            A spring-damper or actuator of the model.
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            Metres per unit of each coordinate (m/m, m/rad).
+        """
         return _element_rows(self, self._element(element_name))[0]
 
     def element_input_row(self, element_name: str) -> np.ndarray:
-        """Row d with elongation = D·q − d·w: which input (if any) the element's end a follows."""
+        """Row d with elongation = D·q − d·w: which input (if any) the element's end a follows.
+
+        Parameters
+        ----------
+        element_name : str
+            A spring-damper or actuator of the model.
+
+        Returns
+        -------
+        ndarray, shape (n_inputs,)
+            The gain on the followed input channel (m/m or m/rad), zeros elsewhere.
+        """
         row = np.zeros(len(self.inputs))
         _, gain, channel = _element_rows(self, self._element(element_name))
         if channel is not None:
@@ -150,8 +210,21 @@ class LinearModel:
     def input_reaction_rows(
         self, channel: str
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Rows (Q, V, W, Wd) of the generalised force (N, or N·m for a rotation) that the
-        elements attached to input ``channel`` exert on it: Q·q + V·q̇ + W·w + Wd·ẇ."""
+        """Rows of the generalised force that the elements attached to an input exert on it:
+        Q·q + V·q̇ + W·w + Wd·ẇ.
+
+        Parameters
+        ----------
+        channel : str
+            The input channel's name.
+
+        Returns
+        -------
+        Q, V : ndarray, shape (ndof,)
+            Per coordinate and its rate (N/m, N·s/m; N·m per unit for a rotation).
+        W, Wd : ndarray, shape (n_inputs,)
+            Per input and its rate.
+        """
         n, m = self.ndof, len(self.inputs)
         Q, V, W, Wd = np.zeros(n), np.zeros(n), np.zeros(m), np.zeros(m)
         j = [c.name for c in self.inputs].index(channel)

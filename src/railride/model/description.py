@@ -66,7 +66,18 @@ class Body:
     dofs: tuple[str, ...]
 
     def inertia_of(self, dof: str) -> float:
-        """Mass (translations) or moment of inertia (rotations) that goes with ``dof``."""
+        """Mass (translations) or moment of inertia (rotations) that goes with ``dof``.
+
+        Parameters
+        ----------
+        dof : {"x", "y", "z", "roll", "pitch", "yaw"}
+            The coordinate.
+
+        Returns
+        -------
+        float
+            kg, or kg·m² about the CG.
+        """
         index = DOF_NAMES.index(dof)
         return self.mass if index < 3 else self.inertia[index - 3]
 
@@ -222,6 +233,23 @@ class ModelDescription:
     frame: tuple[str, ...] = ()  # coordinates measured in a moving frame ("y", "roll", "yaw")
 
     def body(self, name: str) -> Body:
+        """The body of that name.
+
+        Parameters
+        ----------
+        name : str
+            The body's name.
+
+        Returns
+        -------
+        Body
+            It.
+
+        Raises
+        ------
+        KeyError
+            No body of that name.
+        """
         for body in self.bodies:
             if body.name == name:
                 return body

@@ -94,13 +94,30 @@ class Limiter:
         self.reset(platform.park)
 
     def reset(self, pose: np.ndarray) -> None:
-        """At rest at ``pose``."""
+        """At rest at ``pose``.
+
+        Parameters
+        ----------
+        pose : ndarray, shape (6,)
+            Pose (m, rad).
+        """
         self.q = np.array(pose, dtype=float)
         self.v = np.zeros(6)
         self.L = stewart.lengths(self.g, self.q)
 
     def step(self, target) -> Limited:
-        """Limit ``target`` (pose from neutral) and advance; the result is safe to send."""
+        """Limit ``target`` and advance one step; the result is safe to send.
+
+        Parameters
+        ----------
+        target : array_like, shape (6,)
+            Pose asked for, from neutral (m, rad); a non-finite one means braking.
+
+        Returns
+        -------
+        Limited
+            The pose sent, its leg lengths and what acted.
+        """
         p = self.p
         self.q, self.v, self.L, env, act, hard, invalid = _limit(
             self.g,

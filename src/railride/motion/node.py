@@ -178,13 +178,20 @@ class Node:
         self.sim_time = 0.0
 
     def close(self) -> None:
+        """Close the link's socket."""
         self.link.close()
 
     def poll(self, now: float) -> None:
         """Take every waiting packet: vehicle states within the base's input limits feed
         it (others are refused and counted: one bad packet leaves the base as it was, and
         only input missing for the stale timeout washes it out), START engages, STOP parks;
-        anything else is ignored."""
+        anything else is ignored.
+
+        Parameters
+        ----------
+        now : float
+            Time (s) since the node started.
+        """
         for packet in self.link.poll():
             message = packet.message  # decoded to the class of its header's type
             if isinstance(message, VehicleState):
@@ -203,7 +210,18 @@ class Node:
         self.count.received, self.count.dropped = c.received, c.dropped
 
     def tick(self, now: float) -> Command:
-        """Poll, step the base, send command and status."""
+        """Poll, step the base, send command and status.
+
+        Parameters
+        ----------
+        now : float
+            Time (s) since the node started.
+
+        Returns
+        -------
+        Command
+            What the base commanded at this tick.
+        """
         start = time.perf_counter()
         self.poll(now)
         c = self.base.step(now)
@@ -215,8 +233,23 @@ class Node:
         return c
 
     def run(self, duration: float, engage: bool = True, report=lambda c, n: None) -> Counters:
-        """Tick at the washout rate for ``duration`` s (engaging first if asked), then park
-        and keep ticking until parked. ``report(command, counters)`` once a second."""
+        """Tick at the washout rate for ``duration`` (engaging first if asked), then park
+        and keep ticking until parked.
+
+        Parameters
+        ----------
+        duration : float
+            Time to run before parking (s).
+        engage : bool, default True
+            Engage at the start.
+        report : callable, optional
+            ``report(command, counters)``, once a second.
+
+        Returns
+        -------
+        Counters
+            What the node saw.
+        """
         dt = self.base.dt
         if engage:
             self.base.engage()

@@ -96,6 +96,18 @@ class Quintic:
     T: float
 
     def at(self, tau: float) -> np.ndarray:
+        """The pose at time ``tau`` along the path.
+
+        Parameters
+        ----------
+        tau : float
+            Time from the start (s), clamped to [0, T].
+
+        Returns
+        -------
+        ndarray, shape (6,)
+            Pose (m, rad).
+        """
         tau = min(max(tau, 0.0), self.T)
         return self.c.T @ tau ** np.arange(6)
 
@@ -233,8 +245,21 @@ class MotionBase:
         self.tau = 0.0
 
     def refusal(self, f, omega) -> str:
-        """Why a vehicle state (f m/s², ω rad/s) is unusable ("" if it is not): NaN,
-        infinite or malformed, or beyond the input limits (|f − g| or |ω|)."""
+        """Why a vehicle state is unusable ("" if it is not): NaN, infinite or malformed, or
+        beyond the input limits (|f − g| or |ω|).
+
+        Parameters
+        ----------
+        f : array_like, shape (3,)
+            Specific force at the seat (m/s²).
+        omega : array_like, shape (3,)
+            Angular rate (rad/s).
+
+        Returns
+        -------
+        str
+            The reason, or "".
+        """
         f, omega = np.asarray(f, dtype=float), np.asarray(omega, dtype=float)
         if (
             f.shape != (3,)
@@ -251,9 +276,24 @@ class MotionBase:
         return ""
 
     def feed(self, t: float, f, omega) -> bool:
-        """A vehicle state at time t (s): f (m/s²) and ω (rad/s) at the driver's seat.
-        NaN, infinite or absurd values (`refusal`) are refused and park the platform
-        (False). (The real-time node checks `refusal` first and does not feed those.)"""
+        """A vehicle state at the driver's seat. NaN, infinite or absurd values (`refusal`)
+        are refused and park the platform. (The real-time node checks `refusal` first and
+        does not feed those.)
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        f : array_like, shape (3,)
+            Specific force (m/s²).
+        omega : array_like, shape (3,)
+            Angular rate (rad/s).
+
+        Returns
+        -------
+        bool
+            False when refused (the base faults).
+        """
         bad = self.refusal(f, omega)
         if bad:
             self.fault(f"absurd input: {bad}")
@@ -274,7 +314,13 @@ class MotionBase:
             self._go(State.PARKING, self.platform.park, "park requested")
 
     def fault(self, reason: str) -> None:
-        """Refuse further cueing and park (latched until `engage` at park)."""
+        """Refuse further cueing and park (latched until `engage` at park).
+
+        Parameters
+        ----------
+        reason : str
+            Why; reported with the commands.
+        """
         if self.state != State.FAULT:
             self._go(State.FAULT, self.platform.park, reason)
 
@@ -292,7 +338,18 @@ class MotionBase:
         self.tau, self.state, self.reason = 0.0, state, reason
 
     def step(self, t: float) -> Command:
-        """The command for the tick at time t (s)."""
+        """The command for the tick at time ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+
+        Returns
+        -------
+        Command
+            Pose, legs, state and flags.
+        """
         fresh = t - self.last_input <= self.spec.safety.stale_timeout_s
         done = self.path is not None and self.tau >= self.path.T
         if self.state == State.ENGAGING and done:

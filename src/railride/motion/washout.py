@@ -386,9 +386,24 @@ class Washout:
         self.beta = np.zeros(3)
 
     def step(self, f: np.ndarray, omega: np.ndarray) -> Cue:
-        """Advance one step with f (m/s²) and ω (rad/s, body axes) held over it. The inputs
-        are copied into new float arrays, the type compiled at construction: a view or a
-        read-only array would make numba compile another version in the middle of a run."""
+        """Advance one step with f and ω held over it.
+
+        The inputs are copied into new float arrays, the type compiled at construction: a
+        view or a read-only array would make numba compile another version in the middle
+        of a run.
+
+        Parameters
+        ----------
+        f : array_like, shape (3,)
+            Specific force at the seat (m/s²), package axes.
+        omega : array_like, shape (3,)
+            Angular rate (rad/s, body axes).
+
+        Returns
+        -------
+        Cue
+            The pose asked for.
+        """
         pose = _step(
             self.Phi,
             self.Gamma,

@@ -183,6 +183,13 @@ class TwoBogieVehicle(Strict):
     contact: Contact
 
     def wheelset_x(self) -> tuple[float, float, float, float]:
+        """Positions x of the four wheelsets (m), front to rear.
+
+        Returns
+        -------
+        tuple of 4 floats
+            L_b + L_d, L_b − L_d, −L_b + L_d, −L_b − L_d.
+        """
         lb, ld = self.geometry.bogie_half_spacing, self.geometry.wheelbase_half
         return (lb + ld, lb - ld, -lb + ld, -lb - ld)
 
