@@ -3,9 +3,10 @@ documented packages with numpydoc sections: each parameter of the signature unde
 (or, for a data class, its fields under Attributes) and a Returns section where the function
 returns a value. numpydoc's own parser and validator (numpydoc.validate) read the docstrings.
 
-The modules in TO_DO are those still without these sections: a module leaves the list once
-its docstrings are complete (a test says when), and a module not on it fails the test when one
-of its functions or classes loses a section."""
+Public methods are read the same way. The modules in TO_DO are those still without these
+sections (METHODS_TO_DO: in their methods): a module leaves the list once its docstrings are
+complete (a test says when), and a module not on it fails the test when one of its functions,
+classes or methods loses a section."""
 
 import enum
 import functools
@@ -83,6 +84,10 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.scenario.schema",
     "railride.vehicles.tilting",
 ]
+METHODS_TO_DO: list[str] = [  # and those whose public methods do
+    "railride.comfort.sperling",  # being edited by another change
+    "railride.model.modes",  # being edited by another change
+]
 
 
 def modules(package: str) -> list[str]:
@@ -116,11 +121,11 @@ def missing_sections(item: object) -> list[str]:
     check = Validator(get_doc_object(item))
     if not check.raw_doc.strip():
         return ["docstring"]
-    documented = {name.lstrip("*") for name in check.doc_all_parameters}
     if getattr(item, "_is_protocol", False):  # typing.Protocol: an interface, never called
         return []
     if inspect.isclass(item) and issubclass(item, enum.Enum):  # members, not a constructor
         return []
+    documented = {name.lstrip("*") for name in check.doc_all_parameters}
     if inspect.isclass(item):
         documented |= {
             n.strip() for names, _, _ in check.doc["Attributes"] for n in names.split(",")
@@ -148,30 +153,43 @@ def public_methods(module_name: str) -> list[tuple[str, object]]:
     return found
 
 
+FINDERS = {"functions and classes": public_items, "methods": public_methods}
+
+
 @functools.cache
-def report(package: str) -> dict[str, list[str]]:
-    return {
-        name: lacks
-        for module_name in modules(package)
-        for name, item in public_items(module_name)
-        if (lacks := missing_sections(item))
-    }
+def report(package: str, kind: str) -> dict[str, dict[str, list[str]]]:
+    """Per module of ``package``, its public items of ``kind`` (`FINDERS`) that lack a
+    section, and what they lack."""
+    found: dict[str, dict[str, list[str]]] = {}
+    for module_name in modules(package):
+        for name, item in FINDERS[kind](module_name):
+            if lacks := missing_sections(item):
+                found.setdefault(module_name, {})[name] = lacks
+    return found
 
 
+def still_to_do(kind: str) -> list[str]:
+    return TO_DO if kind == "functions and classes" else TO_DO + METHODS_TO_DO
+
+
+@pytest.mark.parametrize("kind", FINDERS)
 @pytest.mark.parametrize("package", PACKAGES)
-def test_public_api_has_parameters_and_returns_sections(package):
+def test_public_api_has_parameters_and_returns_sections(package, kind):
     lacking = {
         name: lacks
-        for name, lacks in report(package).items()
-        if name.rsplit(".", 1)[0] not in TO_DO
+        for module_name, items in report(package, kind).items()
+        if module_name not in still_to_do(kind)
+        for name, lacks in items.items()
     }
     assert lacking == {}, "\n".join(f"{name}: {'; '.join(v)}" for name, v in lacking.items())
 
 
-def test_to_do_lists_only_modules_still_to_do():
-    lacking_modules = {name.rsplit(".", 1)[0] for package in PACKAGES for name in report(package)}
-    done = sorted(set(TO_DO) - lacking_modules)
-    assert done == [], f"complete now: take them off TO_DO: {done}"
+@pytest.mark.parametrize("kind", FINDERS)
+def test_to_do_lists_only_modules_still_to_do(kind):
+    listed = TO_DO if kind == "functions and classes" else METHODS_TO_DO
+    lacking = {module for package in PACKAGES for module in report(package, kind)}
+    done = sorted(set(listed) - lacking)
+    assert done == [], f"complete now: take them off the list: {done}"
 
 
 def test_the_checker_sees_what_is_missing():
@@ -203,37 +221,3 @@ def test_the_checker_sees_what_is_missing():
     assert missing_sections(documented) == []
     assert missing_sections(procedure) == []
     assert missing_sections(lambda: 1) == ["docstring"]
-
-
-METHODS_TO_DO: list[str] = [  # modules whose public methods still lack these sections
-    "railride.comfort.sperling",  # being edited by another change
-    "railride.model.modes",  # being edited by another change
-]
-
-
-@functools.cache
-def method_report(package: str) -> dict[str, list[str]]:
-    return {
-        name: lacks
-        for module_name in modules(package)
-        for name, item in public_methods(module_name)
-        if (lacks := missing_sections(item))
-    }
-
-
-@pytest.mark.parametrize("package", PACKAGES)
-def test_public_methods_have_parameters_and_returns_sections(package):
-    lacking = {
-        name: lacks
-        for name, lacks in method_report(package).items()
-        if name.rsplit(".", 2)[0] not in TO_DO + METHODS_TO_DO
-    }
-    assert lacking == {}, "\n".join(f"{name}: {'; '.join(v)}" for name, v in lacking.items())
-
-
-def test_methods_to_do_lists_only_modules_still_to_do():
-    lacking_modules = {
-        name.rsplit(".", 2)[0] for package in PACKAGES for name in method_report(package)
-    }
-    done = sorted(set(METHODS_TO_DO) - lacking_modules)
-    assert done == [], f"complete now: take them off METHODS_TO_DO: {done}"
