@@ -60,9 +60,9 @@ def seat_inputs(state) -> tuple[np.ndarray, np.ndarray]:
     Examples
     --------
     >>> from railride.realtime.messages import VehicleState
-    >>> f, omega = seat_inputs(VehicleState(seat_force=(0.5, 1.0, -9.8), seat_rate=(0.01, 0.02, 0.03)))
+    >>> f, omega = seat_inputs(VehicleState(seat_force=(0.5, 1.0, -9.5), seat_rate=(0.01, 0.02, 0.03)))
     >>> f.tolist(), omega.tolist()
-    ([0.5, -1.0, 9.8], [0.01, -0.02, -0.03])
+    ([0.5, -1.0, 9.5], [0.01, -0.02, -0.03])
     """
     return CAB * np.asarray(state.seat_force, dtype=float), CAB * np.asarray(
         state.seat_rate, dtype=float

@@ -84,7 +84,7 @@ class TranslationLimits(Strict):
     velocity_mm_s : float
         Velocity limit (mm/s).
     acceleration_g : float
-        Acceleration limit (in g = 9.80665 m/s²).
+        Acceleration limit (in standard gravity g, `GRAVITY`).
     """
 
     range_mm: float = Field(gt=0)

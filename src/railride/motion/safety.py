@@ -220,7 +220,7 @@ class MotionBase:
     >>> base = MotionBase(load_platform("seed-000"), load_washout("train")[0])
     >>> base.engage()
     >>> command = base.step(0.0)
-    >>> command.state.value, base.refusal([0.0, 0.0, 9.80665], [0.0, 0.0, float("nan")])
+    >>> command.state.value, base.refusal([0.0, 0.0, GRAVITY], [0.0, 0.0, float("nan")])
     ('engaging', 'non-finite or malformed vehicle state')
     """
 

@@ -351,13 +351,13 @@ class Washout:
     Examples
     --------
     A sustained lateral specific force of 1 m/s² ends in tilt coordination: roll =
-    asin(k_f·f_y/g) = asin(0.8/9.80665) = 4.679°, the sway washed back to neutral.
+    asin(k_f·f_y/g) = asin(0.8/g) = 4.679°, the sway washed back to neutral.
 
     >>> import numpy as np
     >>> spec, _ = load_washout("train")
     >>> washout = Washout(spec)
     >>> for _ in range(2000):
-    ...     cue = washout.step([0.0, 1.0, 9.80665], [0.0, 0.0, 0.0])
+    ...     cue = washout.step([0.0, 1.0, GRAVITY], [0.0, 0.0, 0.0])
     >>> round(float(np.degrees(cue.tilt[0])), 3), bool(abs(cue.pose[1]) < 1e-3)
     (4.679, True)
     """

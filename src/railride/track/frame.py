@@ -63,7 +63,8 @@ def frame_motion(
     --------
     On a 1000 m curve with no cant at 30 m/s, a_t = v²κ = 0.9 m/s² and r = v·κ:
 
-    >>> a_t, _, _, _, r, _ = frame_motion(30.0, 0.0, 1e-3, 0.0, 0.0, 0.0, 0.0, 1.5, 9.81)
+    >>> from railride.constants import G
+    >>> a_t, _, _, _, r, _ = frame_motion(30.0, 0.0, 1e-3, 0.0, 0.0, 0.0, 0.0, 1.5, G)
     >>> round(a_t, 6), round(r, 6)
     (0.9, 0.03)
     """
@@ -129,8 +130,9 @@ def frame_motion_along(
     Cant D = 0.15 m over G = 1.5 m balances v²κ·cos φ_t = g·sin φ_t:
 
     >>> import numpy as np
-    >>> k = 9.81 * 0.1 / np.sqrt(1 - 0.1**2) / 30.0**2
-    >>> out = frame_motion_along(30.0, [0.0, k], 0.0, [0.0, 0.15], 0.0, 0.0, 1.5, 9.81)
+    >>> from railride.constants import G
+    >>> k = G * 0.1 / np.sqrt(1 - 0.1**2) / 30.0**2
+    >>> out = frame_motion_along(30.0, [0.0, k], 0.0, [0.0, 0.15], 0.0, 0.0, 1.5, G)
     >>> out.shape, bool(abs(out[A_T, 1]) < 1e-12)
     ((6, 2), True)
     """
