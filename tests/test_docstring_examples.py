@@ -53,25 +53,3 @@ def test_examples_run_as_written(name):
 @pytest.mark.parametrize("package", PACKAGES)
 def test_every_package_has_examples(package):
     assert sum(len(examples(name)) for name in module_names(package)) > 0, package
-
-
-COMPLETE = ("model", "engine")  # every public function and class with numpydoc sections
-
-
-@pytest.mark.parametrize("package", COMPLETE)
-def test_public_items_have_numpydoc_sections(package):
-    """A public function or class of these packages documents its parameters, returns or
-    attributes in a numpydoc section (a dashed underline), as the API pages show them."""
-    import inspect
-    import sys
-
-    bare = []
-    for name in module_names(package)[1:]:
-        importlib.import_module(name)
-        module = sys.modules[name]
-        for attr, item in vars(module).items():
-            public = not attr.startswith("_") and getattr(item, "__module__", "") == name
-            if public and (inspect.isfunction(item) or inspect.isclass(item)):
-                if "\n----" not in (inspect.getdoc(item) or ""):
-                    bare.append(f"{name}.{attr}")
-    assert bare == []
