@@ -61,8 +61,26 @@ _GL_U, _GL_W = np.polynomial.legendre.leggauss(8)
 
 @dataclass(frozen=True)
 class Element:
-    """One alignment element: its kind, length (m), and curvature (1/m) and cant (m) at
-    both ends, signed by the conventions of this module. ``name`` names it in errors."""
+    """One alignment element, signed by the conventions of this module.
+
+    Attributes
+    ----------
+    kind : {"straight", "arc", "clothoid", "bloss"}
+        Shape of the change of curvature and cant along the element (`SHAPES`).
+    length : float
+        Length along the centreline (m), > 0 (checked by `Line`).
+    curvature_start, curvature_end : float
+        Curvature κ at the two ends (1/m), positive to the left.
+    cant_start, cant_end : float
+        Cant D at the two ends (m), positive with the right rail higher.
+    name : str
+        Names the element in errors.
+
+    Examples
+    --------
+    >>> straight(100.0)
+    Element(kind='straight', length=100.0, curvature_start=0.0, curvature_end=0.0, cant_start=0.0, cant_end=0.0, name='straight')
+    """
 
     kind: str
     length: float
@@ -74,7 +92,25 @@ class Element:
 
 
 def straight(length: float, name: str = "straight") -> Element:
-    """A straight of ``length`` m without cant."""
+    """A straight without cant.
+
+    Parameters
+    ----------
+    length : float
+        Length (m).
+    name : str, default "straight"
+        Names the element in errors.
+
+    Returns
+    -------
+    Element
+        Kind "straight", zero curvature and cant.
+
+    Examples
+    --------
+    >>> straight(250.0).length
+    250.0
+    """
     return Element("straight", length, name=name)
 
 
@@ -128,14 +164,68 @@ def transition(
     cant_end: float,
     name: str = "transition",
 ) -> Element:
-    """A clothoid or Bloss transition between signed curvatures (1/m) and cants (m)."""
+    """A clothoid or Bloss transition between signed curvatures and cants.
+
+    Parameters
+    ----------
+    kind : {"clothoid", "bloss"}
+        Curvature and cant linear in s (clothoid) or the Bloss cubic 3ξ² − 2ξ³.
+    length : float
+        Length (m).
+    curvature_start, curvature_end : float
+        Signed curvature at the ends (1/m), positive to the left.
+    cant_start, cant_end : float
+        Signed cant at the ends (m), positive with the right rail higher.
+    name : str, default "transition"
+        Names the element in errors.
+
+    Returns
+    -------
+    Element
+        The transition.
+
+    Raises
+    ------
+    InputError
+        A ``kind`` other than "clothoid" or "bloss", naming ``name``.
+
+    Examples
+    --------
+    >>> transition("spiral", 50.0, 0.0, 1 / 400, 0.0, 0.09)
+    Traceback (most recent call last):
+    railride.errors.InputError: transition: unknown transition 'spiral'; expected one of ('clothoid', 'bloss')
+    """
     if kind not in TRANSITIONS:
         raise InputError(f"unknown transition {kind!r}; expected one of {TRANSITIONS}", key=name)
     return Element(kind, length, curvature_start, curvature_end, cant_start, cant_end, name=name)
 
 
 def direction_sign(direction: str, where: str, key: str) -> float:
-    """+1 for "left", −1 for "right"; anything else is an InputError naming ``where.key``."""
+    """The sign of curvature and cant of a curve turning ``direction``.
+
+    Parameters
+    ----------
+    direction : str
+        "left" or "right".
+    where, key : str
+        Where the direction was read (an element, a curve) and its field: the error names
+        ``where.key``.
+
+    Returns
+    -------
+    float
+        +1.0 for "left", −1.0 for "right".
+
+    Raises
+    ------
+    InputError
+        Any other direction.
+
+    Examples
+    --------
+    >>> direction_sign("right", "curve 3", "direction")
+    -1.0
+    """
     if direction == "left":
         return 1.0
     if direction == "right":
@@ -146,7 +236,37 @@ def direction_sign(direction: str, where: str, key: str) -> float:
 
 
 class TrackState(NamedTuple):
-    """Line quantities at an array of s (see :meth:`Line.evaluate`)."""
+    """Line quantities at an array of s, each an ndarray of the shape of s (`Line.evaluate`).
+
+    Attributes
+    ----------
+    curvature : ndarray
+        Curvature κ (1/m), positive to the left.
+    curvature_rate : ndarray
+        dκ/ds (1/m²).
+    cant : ndarray
+        Cant D (m), positive with the right rail higher.
+    cant_rate : ndarray
+        dD/ds (m/m).
+    cant_angle : ndarray
+        φ = asin(D/G) (rad).
+    heading : ndarray
+        Heading ψ (rad), anticlockwise from x seen from above.
+    gradient : ndarray
+        Gradient i = dz/ds (m/m), positive rising.
+    cant_rate2 : ndarray
+        d²D/ds² (1/m).
+
+    Examples
+    --------
+    Halfway along a 50 m clothoid to a 400 m radius with 90 mm cant:
+
+    >>> line = Line([straight(100.0), transition("clothoid", 50.0, 0.0, 1 / 400, 0.0, 0.09),
+    ...              arc(200.0, 400.0, "left", 0.09)])
+    >>> state = line.evaluate([125.0])
+    >>> state.curvature_rate.tolist(), state.cant_rate.tolist(), state.heading.tolist()
+    ([5e-05], [0.0018], [0.015625])
+    """
 
     curvature: np.ndarray  # 1/m
     curvature_rate: np.ndarray  # dκ/ds, 1/m²
@@ -160,8 +280,28 @@ class TrackState(NamedTuple):
 
 @dataclass(frozen=True)
 class Curve:
-    """A curve of the line found from its elements: posts in m of s, radius (m, unsigned),
-    direction and largest unsigned cant (m)."""
+    """A curve of the line found from its elements (`Line.curves`).
+
+    Attributes
+    ----------
+    btc, bcc, ecc, etc : float
+        Distances s (m) of the beginning of the first transition, of the circular curve, its
+        end and the end of the last transition; bcc = ecc = btc on a curve without an arc.
+    radius : float
+        Smallest radius of its arcs (m, unsigned); of its transitions when it has no arc.
+    direction : {"left", "right"}
+        Which way it turns.
+    cant : float
+        Largest cant along it (m, unsigned).
+
+    Examples
+    --------
+    >>> line = Line([straight(100.0), transition("clothoid", 50.0, 0.0, 1 / 400, 0.0, 0.09),
+    ...              arc(200.0, 400.0, "left", 0.09),
+    ...              transition("bloss", 50.0, 1 / 400, 0.0, 0.09, 0.0), straight(100.0)])
+    >>> line.curves()
+    [Curve(btc=100.0, bcc=150.0, ecc=350.0, etc=400.0, radius=400.0, direction='left', cant=0.09)]
+    """
 
     btc: float
     bcc: float
@@ -330,11 +470,33 @@ class Line:
 
     # ---- kilometre posts ----------------------------------------------------------
     def km(self, s: npt.ArrayLike) -> np.ndarray:
-        """Kilometre post (km) at distance ``s`` (m)."""
+        """Kilometre post at distance ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Kilometre posts (km), `start_km` + s/1000.
+        """
         return self.start_km + np.asarray(s, dtype=float) / 1000.0
 
     def s_at_km(self, km: npt.ArrayLike) -> np.ndarray:
-        """Distance s (m) of kilometre post ``km``."""
+        """Distance s of kilometre post ``km``.
+
+        Parameters
+        ----------
+        km : array_like
+            Kilometre posts (km).
+
+        Returns
+        -------
+        ndarray, shape of ``km``
+            Distances along the line (m).
+        """
         return (np.asarray(km, dtype=float) - self.start_km) * 1000.0
 
     # ---- evaluation -----------------------------------------------------------------
@@ -364,52 +526,162 @@ class Line:
         return (6.0 * c3 * u + 2.0 * c2) * inside
 
     def curvature(self, s: npt.ArrayLike) -> np.ndarray:
-        """Signed curvature κ (1/m) at ``s`` (m); > 0 turns left."""
+        """Signed curvature κ (1/m) at ``s`` (m); > 0 turns left.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            κ (1/m), positive to the left.
+        """
         _, _, i, u = self._locate(s)
         return self._poly(self._kc, i, u)
 
     def curvature_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dκ/ds (1/m²) at ``s``."""
+        """dκ/ds (1/m²) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dκ/ds (1/m²).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate(self._kc, i, u, s == sc)
 
     def curvature_rate2(self, s: npt.ArrayLike) -> np.ndarray:
-        """d²κ/ds² (1/m³) at ``s`` (zero on clothoids, a step function on Bloss curves)."""
+        """d²κ/ds² (1/m³) at ``s`` (zero on clothoids, a step function on Bloss curves).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            d²κ/ds² (1/m³).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate2(self._kc, i, u, s == sc)
 
     def radius(self, s: npt.ArrayLike) -> np.ndarray:
-        """Signed radius 1/κ (m) at ``s``; ±inf on straights (+inf for κ = 0)."""
+        """Signed radius 1/κ (m) at ``s``; ±inf on straights (+inf for κ = 0).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            1/κ (m), signed as κ; +inf where κ = 0.
+        """
         k = self.curvature(s)
         with np.errstate(divide="ignore"):
             return np.where(k == 0.0, np.inf, 1.0 / k)
 
     def cant(self, s: npt.ArrayLike) -> np.ndarray:
-        """Cant D (m) at ``s``: height of the right rail above the left rail."""
+        """Cant D (m) at ``s``: height of the right rail above the left rail.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            D (m), positive with the right rail higher.
+        """
         _, _, i, u = self._locate(s)
         return self._poly(self._dc, i, u)
 
     def cant_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dD/ds (m/m) at ``s``."""
+        """dD/ds (m/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dD/ds (m/m).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate(self._dc, i, u, s == sc)
 
     def cant_rate2(self, s: npt.ArrayLike) -> np.ndarray:
-        """d²D/ds² (1/m) at ``s``."""
+        """d²D/ds² (1/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            d²D/ds² (1/m).
+        """
         s, sc, i, u = self._locate(s)
         return self._poly_rate2(self._dc, i, u, s == sc)
 
     def cant_angle(self, s: npt.ArrayLike) -> np.ndarray:
-        """Cant angle φ = asin(D/G) (rad) at ``s``; the track plane rolls by −φ about +x."""
+        """Cant angle φ = asin(D/G) (rad) at ``s``; the track plane rolls by −φ about +x.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            φ (rad), the sign of D.
+        """
         return np.arcsin(self.cant(s) / self.rail_spacing)
 
     def cant_angle_rate(self, s: npt.ArrayLike) -> np.ndarray:
-        """dφ/ds (rad/m) at ``s``."""
+        """dφ/ds (rad/m) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            dφ/ds (rad/m).
+        """
         G = self.rail_spacing
         return self.cant_rate(s) / np.sqrt(G * G - self.cant(s) ** 2)
 
     def heading(self, s: npt.ArrayLike) -> np.ndarray:
-        """Heading ψ (rad) at ``s``, anticlockwise from x (ψ = 0 at s = 0)."""
+        """Heading ψ (rad) at ``s``, anticlockwise from x (ψ = 0 at s = 0).
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            ψ (rad).
+        """
         s, sc, i, u = self._locate(s)
         return self._heading(s, sc, i, u)
 
@@ -419,7 +691,18 @@ class Line:
         return psi + self._poly(self._kc, i, u) * (s - sc)
 
     def position(self, s: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Plan position (x, y) (m) of the centreline at ``s``; (0, 0) at s = 0."""
+        """Plan position of the centreline at ``s``; (0, 0) at s = 0.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        x, y : ndarray, shape of ``s``
+            Plan coordinates (m), x forward at s = 0, y to the left.
+        """
         s, sc, i, u = self._locate(s)
         flat_s, flat_sc, flat_i, flat_u = (a.ravel() for a in np.broadcast_arrays(s, sc, i, u))
         x, y = np.empty(flat_s.shape), np.empty(flat_s.shape)
@@ -442,19 +725,52 @@ class Line:
         return x.reshape(np.shape(s)), y.reshape(np.shape(s))
 
     def gradient(self, s: npt.ArrayLike) -> np.ndarray:
-        """Gradient i = dz/ds (m/m) of the grade line at ``s``; piecewise constant."""
+        """Gradient i = dz/ds (m/m) of the grade line at ``s``; piecewise constant.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            i (m/m), positive rising.
+        """
         s = np.asarray(s, dtype=float)
         j = np.clip(np.searchsorted(self._g_s, s, side="right") - 1, 0, None)
         return self._g_v.take(j)
 
     def elevation(self, s: npt.ArrayLike) -> np.ndarray:
-        """Height (m) of the grade line at ``s`` relative to s = 0."""
+        """Height (m) of the grade line at ``s`` relative to s = 0.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Height (m) from s = 0.
+        """
         s = np.asarray(s, dtype=float)
         j = np.clip(np.searchsorted(self._g_s, s, side="right") - 1, 0, None)
         return self._g_z.take(j) + self._g_v.take(j) * (s - self._g_s.take(j))
 
     def speed(self, s: npt.ArrayLike) -> np.ndarray:
-        """Line speed (m/s) at ``s`` from the speed table; NaN where the line has none."""
+        """Line speed (m/s) at ``s`` from the speed table; NaN where the line has none.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        ndarray, shape of ``s``
+            Speed (m/s); NaN where the line has none.
+        """
         s = np.asarray(s, dtype=float)
         if self._v_s is None:
             return np.full(s.shape, np.nan)
@@ -463,7 +779,18 @@ class Line:
 
     def evaluate(self, s: npt.ArrayLike) -> TrackState:
         """Curvature, cant and heading (and their rates), gradient and d²D/ds² at ``s`` in
-        one search."""
+        one search.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances along the line (m).
+
+        Returns
+        -------
+        TrackState
+            Each field an ndarray of the shape of ``s``.
+        """
         s, sc, i, u = self._locate(s)
         inside = s == sc
         D = self._poly(self._dc, i, u)
@@ -481,7 +808,13 @@ class Line:
 
     # ---- summaries ----------------------------------------------------------------
     def curves(self) -> list[Curve]:
-        """The curves of the line: runs of elements with curvature turning the same way."""
+        """The curves of the line: runs of elements with curvature turning the same way.
+
+        Returns
+        -------
+        list of Curve
+            In order along the line (`Curve` has an example).
+        """
         out: list[Curve] = []
         run: list[tuple[float, Element, float]] = []
         for s0, e in zip(self.element_starts, self.elements, strict=True):
