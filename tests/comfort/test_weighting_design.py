@@ -181,3 +181,10 @@ def test_wf_is_within_table_5_at_its_own_low_rates(fs):
     assert check["ok"] and check["covered"], check
     low, high = check["central"]
     assert -0.11 <= low and high <= 0.12
+
+
+def test_a_rate_whose_half_is_ft3_covers_the_central_region():
+    # condition 1 of comfort.md: fs/2 ≥ ft3; at fs = 2·10^1.8 Hz exactly, fs/2 = ft3
+    fs = 2 * 10**1.8
+    assert w.tolerance_check("Wk", fs, points=300)["covered"] is True
+    assert w.tolerance_check("Wk", fs * (1 - 1e-12), points=300)["covered"] is False

@@ -110,14 +110,14 @@ def test_the_system_reads_its_measurements_and_sets_both_bolsters():
 
 def test_the_compiled_superposed_loop_is_the_loop_stepped_by_hand():
     # a 2-state car driven by bolster 1's angle and rate (input columns 1, 2 of 3); nulling
-    # reads output 0 as the floor acceleration and a signal outside the plant as the roll
+    # reads output 2 as the floor acceleration and a signal outside the plant as the roll
     Phi = np.array([[0.95, 0.02], [-0.1, 0.9]])
     Gamma = np.array([[0.0, 0.5, 0.01], [0.0, 0.2, 0.03], [0.0, 0.0, 0.0]][:2])
     C = np.array([[2.0, 0.3], [0.0, 1.0], [1.0, -1.0]])
     D = np.array([[0.0, 4.0, 0.1], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     discrete = SimpleNamespace(Phi=Phi, Gamma=Gamma, C=C, D=D)
     commanded = np.array([1, 2])
-    rows = [0, None, 2]  # floor_ay ← output 0; car_roll outside; bolster torque ← output 2
+    rows = [2, None, 0]  # floor_ay ← output 2; car_roll outside; bolster torque ← output 0
     settings = TiltSettings("nulling", compensation=0.65, loop_rate=2.0, deadband=0.0)
     n_t = 300
     rng = np.random.default_rng(11)
@@ -132,7 +132,7 @@ def test_the_compiled_superposed_loop_is_the_loop_stepped_by_hand():
     for k in range(n_t):
         c = hand.step(previous, DT)
         want_y[:, k] = C @ x + D[:, commanded] @ c
-        previous = y_exo[:, k] + np.array([want_y[0, k], 0.0, want_y[2, k]])
+        previous = y_exo[:, k] + np.array([want_y[2, k], 0.0, want_y[0, k]])
         want_c[:, k] = c
         x = Phi @ x + Gamma[:, commanded] @ c
     assert np.abs(want_c).max() > 1e-3  # the loop tilts

@@ -31,7 +31,8 @@ def controller(p, strategy="nulling", measurements=("floor_ay", "car_roll")):
 
 
 # a servo that outputs last step's reference: θ_k = r_{k−1}, θ̇ = 0 — S(z) = (1/z, 0)
-ONE_STEP = SimpleNamespace(params=np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), n=1)
+# (the limits after the six step coefficients, as `TiltServo.params` holds them)
+ONE_STEP = SimpleNamespace(params=np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.2, 0.01, 1e4]), n=1)
 
 
 def static_car(gain):
@@ -166,10 +167,14 @@ def test_the_nulling_controller_weights_acceleration_and_roll():
 def test_precedence_is_a_scaled_delay(distance, speed, tau_f, steps):
     # C = scale/g_s · F · z^−n, n = round(max(d/max(v, 1 m/s) − τ_f, 0)/dt): 3 m at 30 m/s
     # less 20 ms is 8 steps; at 0.5 m/s the 1 m/s floor gives 3 s = 300 steps
-    p = params(strategy=1, g_sensor=1.6, distance=distance, tau_f=tau_f, scale=-0.05)
-    z = np.exp(1j * np.array([0.3, 1.1]))
+    b, a = signal.butter(2, 0.5, fs=1 / DT)
+    p = params(strategy=1, g_sensor=1.6, distance=distance, tau_f=tau_f, scale=-0.05,
+               biquad=(b[0], b[1], b[2], a[1], a[2]))  # fmt: skip
+    w = np.array([0.3, 1.1])
+    z = np.exp(1j * w)
+    _, F = signal.freqz(b, a, worN=w)
     got = tm.controller_response(p, z, speed)
-    np.testing.assert_allclose(got[0], -0.05 / 1.6 * z ** (-steps), rtol=1e-9)
+    np.testing.assert_allclose(got[0], -0.05 / 1.6 * F * z ** (-steps), rtol=1e-9)
     np.testing.assert_array_equal(got[1], 0)
 
 
@@ -225,3 +230,107 @@ def test_the_phase_margin_is_the_angle_between_l_and_minus_one(arg, pm):
     assert found["gain_crossover_hz"] == pytest.approx(1.0, rel=0.01)
     if pm < 45:
         assert found["warning"] == f"phase margin {pm:.0f}° < 45° (the classical floor)"
+
+
+def test_two_bolsters_and_their_rates_add_up_in_the_loop():
+    # two servos θ_j = r_{k−1}, θ̇_j = β r_{k−1}; the car reads d·(θ1, θ̇1, θ2, θ̇2): the loop is
+    # the integrator loop with kg = d0 + β d1 + d2 + β d3 = 0.1 + 0.5·0.2 + 0.15 + 0.5·0.3 = 0.5
+    beta, d = 0.5, np.array([0.1, 0.2, 0.15, 0.3])
+    servo = SimpleNamespace(params=np.array([0, 0, 1.0, 0, 0, beta, 0.2, 0.01, 1e4]), n=2)
+    car = SimpleNamespace(
+        Phi=np.array([[0.3]]), Gamma=np.zeros((1, 5)), C=np.zeros((1, 1)), D=np.r_[0, d][None, :]
+    )
+    ctl, *_ = integrator_loop(0.5)
+    report, (f, L) = tm.margins(ctl, servo, car, np.array([1, 2, 3, 4]), [0, None], 30.0)
+    z = np.exp(2j * np.pi * f * DT)
+    np.testing.assert_allclose(L, 0.5 / (z * (z - 1)), rtol=1e-9)
+    assert report["gain_margin_dB"] == pytest.approx(-20 * math.log10(0.5), abs=0.02)
+    assert report["stable"] and report["spectral_radius"] == pytest.approx(math.sqrt(0.5))
+
+
+@pytest.mark.parametrize("k,stable", [(0.6, True), (1.5, False)])
+def test_precedence_on_its_own_bogie_is_a_delay_loop(k, stable):
+    # C = scale/g_s · z^−n with n = round(d/v / dt) = 0.6 m / 30 m/s / 10 ms = 2 steps; with
+    # the one-step servo and memory L = k z^−4, k = −scale·g/g_s: poles z⁴ = −k, |z| = k^¼;
+    # |L| = k at every phase crossover: GM = −20 log10 k, and no gain crossover
+    g_s, g = 1.6, 2.0
+    p = params(strategy=1, g_sensor=g_s, distance=0.6, scale=-k * g_s / g)
+    ctl = controller(p, "precedence", ("sensor_ay", "speed"))
+    report, (f, L) = tm.margins(ctl, ONE_STEP, static_car(g), np.array([0, 1]), [0, None], 30.0)
+    z = np.exp(2j * np.pi * f * DT)
+    np.testing.assert_allclose(L, k * z**-4, rtol=1e-9)
+    assert report["gain_margin_dB"] == pytest.approx(-20 * math.log10(k), abs=1e-6)
+    assert report["phase_margin_deg"] is None and report["stable"] is stable
+    # the crossovers −4ω = −π, −3π: ω = π/4 or 3π/4 (which one: |L| = k at both, to rounding)
+    assert min(abs(report["phase_crossover_hz"] * 8 * DT - m) for m in (1, 3)) < 2e-3
+    assert report["spectral_radius"] == pytest.approx(k**0.25, rel=1e-6)
+    found = tm.closed_loop_stability(
+        ctl, ONE_STEP, static_car(g), np.array([0, 1]), [0, None], 30.0
+    )
+    # the continuous rate of the worst pole: ln|z|/dt
+    assert f"s = {math.log(k**0.25) / DT:.4g} " in found.describe()
+
+
+def realised(form, z):
+    """C_c (zI − A_c)⁻¹ B_c + D_c of a `LinearForm`, (n_outputs, n_inputs, n_z)."""
+    n = form.Ac.shape[0]
+    return np.stack(
+        [form.Cc @ np.linalg.solve(zk * np.eye(n) - form.Ac, form.Bc) + form.Dc for zk in z], -1
+    )
+
+
+@pytest.mark.parametrize("strategy,live", [(0, [0, 1]), (0, [0]), (0, [1]), (1, [0]), (2, [0])])
+def test_the_controller_realisation_answers_as_its_transfer_function(strategy, live):
+    # the state-space form closed by the eigenvalue check is the C(z) of the margins
+    b, a = signal.butter(2, 0.5, fs=1 / DT)
+    p = params(strategy=strategy, c=0.65, loop_rate=0.4, g_tilt=2.5, g_sensor=1.6,
+               distance=3.0, tau_f=0.02, scale=-0.05, biquad=(b[0], b[1], b[2], a[1], a[2]))  # fmt: skip
+    z = np.exp(1j * np.array([0.05, 0.4, 2.0]))
+    form = tm.controller_form(p, 30.0, live)
+    want = tm.controller_response(p, z, 30.0)[live]
+    got = realised(form, z)
+    assert got.shape == (1, len(live), 3)
+    np.testing.assert_allclose(got[0], want, rtol=1e-9, atol=1e-15)
+    if strategy == 1:  # 3 m at 30 m/s less 20 ms: 8 steps of delay on the biquad's 2
+        assert form.Ac.shape == (10, 10)
+
+
+def test_the_second_phase_crossover_can_hold_the_smaller_gain_margin():
+    # arg L as above (−180° at x = −1.294, −540° at x = 1.529), log10|L| = −1.5 + 0.4 x:
+    # GM 40.4 dB at the first, 17.8 dB at the second
+    g = lambda x: -1.5 + 0.4 * x
+    f, L = crossover(g, lambda x: -90.0 - 127.5 * (x + 2.0))
+    found = tm.crossover_margins(f, L)
+    x_gm = -2.0 + 450.0 / 127.5
+    assert found["gain_margin_dB"] == pytest.approx(-20 * g(x_gm), abs=0.05)
+    assert found["phase_crossover_hz"] == pytest.approx(10**x_gm, rel=0.01)
+
+
+def test_a_crossing_reads_the_two_samples_around_it():
+    # five samples: |L| crosses 1 between the first two (arg −100°, −140°: mean −120°, PM 60°
+    # at √(1·2) Hz) and arg L crosses −180° between the third and fourth (|L| 0.25, 0.1: mean
+    # 0.175, GM −20 log10 0.175 = 15.14 dB at √(4·8) Hz)
+    f = np.array([1.0, 2.0, 4.0, 8.0, 16.0])
+    L = np.array([2.0, 0.5, 0.25, 0.1, 0.05]) * np.exp(
+        1j * np.radians([-100.0, -140.0, -170.0, -200.0, -260.0])
+    )
+    found = tm.crossover_margins(f, L)
+    assert found["phase_margin_deg"] == pytest.approx(60.0, abs=1e-9)
+    assert found["gain_crossover_hz"] == pytest.approx(math.sqrt(2.0), rel=1e-12)
+    assert found["gain_margin_dB"] == pytest.approx(-20 * math.log10(0.175), abs=1e-9)
+    assert found["phase_crossover_hz"] == pytest.approx(math.sqrt(32.0), rel=1e-12)
+
+
+def test_of_equal_phase_margins_the_lowest_crossover_is_given():
+    f = np.array([1.0, 2.0, 4.0, 8.0])
+    L = np.array([2.0, 0.5, 2.0, 0.5]) * np.exp(1j * np.radians([-100.0, -140.0, -100.0, -140.0]))
+    found = tm.crossover_margins(f, L)
+    assert found["phase_margin_deg"] == pytest.approx(60.0, abs=1e-9)
+    assert found["gain_crossover_hz"] == pytest.approx(math.sqrt(2.0), rel=1e-12)
+
+
+def test_a_phase_margin_of_exactly_45_degrees_meets_the_floor():
+    f = np.array([1.0, 2.0])
+    L = np.array([2.0, 0.5]) * np.exp(1j * np.radians([-135.0, -135.0]))
+    found = tm.crossover_margins(f, L)
+    assert found["phase_margin_deg"] == 45.0 and found["warning"] is None

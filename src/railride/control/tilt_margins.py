@@ -161,7 +161,8 @@ def crossover_margins(f, L) -> dict:
     with their crossover frequencies (module doc). The phase margin is the angle between L
     and −1 at the gain crossover, |180° + arg L| wrapped to 0…180°: with lags and delays the
     unwrapped crossover phase of a stable loop can lie past −180° (e.g. −335°, where
-    180° + arg L would read −155°). No stability verdict: the margins cannot tell the side
+    180° + arg L would read −155°). Of equal margins, the lowest crossover frequency is
+    given. No stability verdict: the margins cannot tell the side
     of −1 a loop passes on; the callers take it from the closed loop's eigenvalues."""
     magnitude, phase = np.abs(L), np.unwrap(np.angle(L))
     gm, gm_f, pm, pm_f = None, None, None, None
@@ -176,16 +177,11 @@ def crossover_margins(f, L) -> dict:
         )
         if pm is None or value < pm:
             pm, pm_f = value, float(np.sqrt(f[i] * f[i + 1]))
-    low = [
-        f"gain margin {gm:.1f} dB < {MIN_GAIN_MARGIN_DB:g} dB"
-        for _ in [0]
-        if gm is not None and gm < MIN_GAIN_MARGIN_DB
-    ]
-    low += [
-        f"phase margin {pm:.0f}° < {MIN_PHASE_MARGIN_DEG:g}°"
-        for _ in [0]
-        if pm is not None and pm < MIN_PHASE_MARGIN_DEG
-    ]
+    low = []
+    if gm is not None and gm < MIN_GAIN_MARGIN_DB:
+        low.append(f"gain margin {gm:.1f} dB < {MIN_GAIN_MARGIN_DB:g} dB")
+    if pm is not None and pm < MIN_PHASE_MARGIN_DEG:
+        low.append(f"phase margin {pm:.0f}° < {MIN_PHASE_MARGIN_DEG:g}°")
     return {
         "gain_margin_dB": gm,
         "phase_crossover_hz": gm_f,
