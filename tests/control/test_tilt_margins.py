@@ -279,7 +279,9 @@ def realised(form, z):
     )
 
 
-@pytest.mark.parametrize("strategy,live", [(0, [0, 1]), (0, [0]), (0, [1]), (1, [0]), (2, [0])])
+@pytest.mark.parametrize(
+    "strategy,live", [(0, [0, 1]), (0, [0]), (0, [1]), (1, [0]), (1, [0, 1]), (2, [0])]
+)
 def test_the_controller_realisation_answers_as_its_transfer_function(strategy, live):
     # the state-space form closed by the eigenvalue check is the C(z) of the margins
     b, a = signal.butter(2, 0.5, fs=1 / DT)
@@ -327,6 +329,16 @@ def test_of_equal_phase_margins_the_lowest_crossover_is_given():
     found = tm.crossover_margins(f, L)
     assert found["phase_margin_deg"] == pytest.approx(60.0, abs=1e-9)
     assert found["gain_crossover_hz"] == pytest.approx(math.sqrt(2.0), rel=1e-12)
+    # and of equal gain margins: arg L crosses −180° between the first two samples and
+    # −540° between the last two, |L| 0.5 around both
+    f = 2.0 ** np.arange(6)
+    L = np.array([0.5, 0.5, 0.3, 0.3, 0.5, 0.5]) * np.exp(
+        1j * np.radians([-170.0, -190.0, -330.0, -470.0, -530.0, -550.0])
+    )
+    L[4:] = L[:2]  # the same samples, one turn on: equal |L| to the last bit
+    found = tm.crossover_margins(f, L)
+    assert found["gain_margin_dB"] == pytest.approx(-20 * math.log10(0.5), abs=1e-12)
+    assert found["phase_crossover_hz"] == pytest.approx(math.sqrt(2.0), rel=1e-12)
 
 
 def test_a_phase_margin_of_exactly_45_degrees_meets_the_floor():

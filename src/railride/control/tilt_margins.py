@@ -60,6 +60,18 @@ def _plant(discrete, commanded, rows, z):
     return np.einsum("ri,iz,ic->rcz", C, 1 / (z[None, :] - lam[:, None]), G) + D[:, :, None]
 
 
+def delay_steps(distance: float, speed: float, tau_f: float, dt: float) -> int:
+    """Steps of the precedence delay, round(max(d/max(v, 1 m/s) − τ_f, 0)/dt), as
+    `railride.control.tilt.tilt_step` delays its sensor (d in m, v in m/s, τ_f, dt in s).
+
+    Examples
+    --------
+    >>> delay_steps(15.0, 30.0, 0.45, 0.01), delay_steps(3.0, 0.5, 0.45, 0.01)
+    (5, 255)
+    """
+    return int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+
+
 def controller_response(params, z, speed: float) -> np.ndarray:
     """C(z) of the tilt controller per measured signal (module doc), (n_measured, n_z)."""
     strategy, c, loop_rate, g_tilt, g_sensor, distance, tau_f, _, scale = params[:9]
@@ -69,7 +81,7 @@ def controller_response(params, z, speed: float) -> np.ndarray:
         integral = -loop_rate * dt / g_tilt * z / (z - 1)
         return np.array([integral * F * c, integral * F * (1 - c) * GRAVITY])
     if strategy == 1:
-        back = int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+        back = delay_steps(distance, speed, tau_f, dt)
         return np.array([scale / g_sensor * F * z ** (-back), 0 * z])
     return np.array([scale * z**0])
 
@@ -115,7 +127,7 @@ def controller_form(params, speed: float, live) -> LinearForm:
         num = -loop_rate * dt / g_tilt * np.convolve([1.0, 0.0], filt)
         den, w = np.convolve([1.0, -1.0], filt_den), np.array([c, (1 - c) * GRAVITY])
     elif strategy == 1:
-        back = int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+        back = delay_steps(distance, speed, tau_f, dt)
         num, den = scale / g_sensor * filt, np.concatenate([filt_den, np.zeros(back)])
         w = np.array([1.0, 0.0])
     else:
@@ -172,9 +184,7 @@ def crossover_margins(f, L) -> dict:
         if gm is None or value < gm:
             gm, gm_f = value, float(np.sqrt(f[i] * f[i + 1]))
     for i in np.flatnonzero(np.sign(magnitude[1:] - 1) != np.sign(magnitude[:-1] - 1)):
-        value = abs(
-            math.degrees((0.5 * (phase[i] + phase[i + 1]) + np.pi + np.pi) % (2 * np.pi) - np.pi)
-        )
+        value = abs(math.degrees(0.5 * (phase[i] + phase[i + 1]) % (2 * np.pi) - np.pi))
         if pm is None or value < pm:
             pm, pm_f = value, float(np.sqrt(f[i] * f[i + 1]))
     low = []
