@@ -62,7 +62,23 @@ def _plant(discrete, commanded, rows, z):
 
 def delay_steps(distance: float, speed: float, tau_f: float, dt: float) -> int:
     """Steps of the precedence delay, round(max(d/max(v, 1 m/s) − τ_f, 0)/dt), as
-    `railride.control.tilt.tilt_step` delays its sensor (d in m, v in m/s, τ_f, dt in s).
+    `railride.control.tilt.tilt_step` delays its sensor.
+
+    Parameters
+    ----------
+    distance : float
+        Precedence distance d (m) from the sensor to this car.
+    speed : float
+        Running speed v (m/s); below 1 m/s the delay of 1 m/s is used.
+    tau_f : float
+        Group delay of the sensor's low-pass filter (s), `railride.control.tilt.group_delay`.
+    dt : float
+        Controller step (s).
+
+    Returns
+    -------
+    int
+        Whole steps, ≥ 0.
 
     Examples
     --------
@@ -175,7 +191,34 @@ def crossover_margins(f, L) -> dict:
     unwrapped crossover phase of a stable loop can lie past −180° (e.g. −335°, where
     180° + arg L would read −155°). Of equal margins, the lowest crossover frequency is
     given. No stability verdict: the margins cannot tell the side
-    of −1 a loop passes on; the callers take it from the closed loop's eigenvalues."""
+    of −1 a loop passes on; the callers take it from the closed loop's eigenvalues.
+
+    Parameters
+    ----------
+    f : ndarray, shape (n,)
+        Increasing frequencies (Hz).
+    L : ndarray of complex, shape (n,)
+        The loop gain at ``f``; each crossing is read from the two samples around it
+        (the mean of their |L| or arg L, at the geometric mean of their frequencies).
+
+    Returns
+    -------
+    dict
+        "gain_margin_dB" and "phase_crossover_hz", "phase_margin_deg" (0–180°) and
+        "gain_crossover_hz" (None where there is no crossing), "warning" (the margins
+        below `MIN_GAIN_MARGIN_DB`, `MIN_PHASE_MARGIN_DEG`, or None) and "note".
+
+    Examples
+    --------
+    L = 0.5/(z(z − 1)) at dt = 10 ms: GM −20 log10 0.5 = 6.02 dB at 1/(6 dt) = 16.7 Hz.
+
+    >>> import numpy as np
+    >>> f = np.geomspace(0.01, 49.9, 4000)
+    >>> z = np.exp(2j * np.pi * f * 0.01)
+    >>> found = crossover_margins(f, 0.5 / (z * (z - 1)))
+    >>> abs(found["gain_margin_dB"] - 6.02) < 0.02, abs(found["phase_crossover_hz"] - 100 / 6) < 0.1
+    (True, True)
+    """
     magnitude, phase = np.abs(L), np.unwrap(np.angle(L))
     gm, gm_f, pm, pm_f = None, None, None, None
     wrapped = (phase + np.pi) / (2 * np.pi)  # integer at arg L = −180° (mod 360°)
