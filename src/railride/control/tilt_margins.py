@@ -60,6 +60,34 @@ def _plant(discrete, commanded, rows, z):
     return np.einsum("ri,iz,ic->rcz", C, 1 / (z[None, :] - lam[:, None]), G) + D[:, :, None]
 
 
+def delay_steps(distance: float, speed: float, tau_f: float, dt: float) -> int:
+    """Steps of the precedence delay, round(max(d/max(v, 1 m/s) − τ_f, 0)/dt), as
+    `railride.control.tilt.tilt_step` delays its sensor.
+
+    Parameters
+    ----------
+    distance : float
+        Precedence distance d (m) from the sensor to this car.
+    speed : float
+        Running speed v (m/s); below 1 m/s the delay of 1 m/s is used.
+    tau_f : float
+        Group delay of the sensor's low-pass filter (s), `railride.control.tilt.group_delay`.
+    dt : float
+        Controller step (s).
+
+    Returns
+    -------
+    int
+        Whole steps, ≥ 0.
+
+    Examples
+    --------
+    >>> delay_steps(15.0, 30.0, 0.45, 0.01), delay_steps(3.0, 0.5, 0.45, 0.01)
+    (5, 255)
+    """
+    return int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+
+
 def controller_response(params, z, speed: float) -> np.ndarray:
     """C(z) of the tilt controller per measured signal (module docstring).
 
@@ -84,7 +112,7 @@ def controller_response(params, z, speed: float) -> np.ndarray:
         integral = -loop_rate * dt / g_tilt * z / (z - 1)
         return np.array([integral * F * c, integral * F * (1 - c) * GRAVITY])
     if strategy == 1:
-        back = int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+        back = delay_steps(distance, speed, tau_f, dt)
         return np.array([scale / g_sensor * F * z ** (-back), 0 * z])
     return np.array([scale * z**0])
 
@@ -168,7 +196,7 @@ def controller_form(params, speed: float, live) -> LinearForm:
         num = -loop_rate * dt / g_tilt * np.convolve([1.0, 0.0], filt)
         den, w = np.convolve([1.0, -1.0], filt_den), np.array([c, (1 - c) * GRAVITY])
     elif strategy == 1:
-        back = int(round(max(distance / max(speed, 1.0) - tau_f, 0.0) / dt))
+        back = delay_steps(distance, speed, tau_f, dt)
         num, den = scale / g_sensor * filt, np.concatenate([filt_den, np.zeros(back)])
         w = np.array([1.0, 0.0])
     else:
@@ -256,27 +284,28 @@ def loop_gain(controller, servo, discrete, commanded, rows, speed: float, f) -> 
 
 
 def crossover_margins(f, L) -> dict:
-    """Smallest gain margin and phase margin of a loop gain, with their crossovers.
-
-    The phase margin is the angle between L and −1 at the gain crossover, |180° + arg L|
-    wrapped to 0…180°: with lags and delays the unwrapped crossover phase of a stable loop
-    can lie past −180° (e.g. −335°, where 180° + arg L would read −155°). No stability
-    verdict: the margins cannot tell the side of −1 a loop passes on; the callers take it
-    from the closed loop's eigenvalues.
+    """Smallest gain margin (dB) and phase margin (deg) of the loop gain L over ``f`` (Hz),
+    with their crossover frequencies (module doc). The phase margin is the angle between L
+    and −1 at the gain crossover, |180° + arg L| wrapped to 0…180°: with lags and delays the
+    unwrapped crossover phase of a stable loop can lie past −180° (e.g. −335°, where
+    180° + arg L would read −155°). Of equal margins, the lowest crossover frequency is
+    given. No stability verdict: the margins cannot tell the side
+    of −1 a loop passes on; the callers take it from the closed loop's eigenvalues.
 
     Parameters
     ----------
-    f : ndarray, shape (n_f,)
-        Frequencies (Hz), ascending.
-    L : ndarray of complex, shape (n_f,)
-        The loop gain at ``f`` (negative feedback).
+    f : ndarray, shape (n,)
+        Increasing frequencies (Hz).
+    L : ndarray of complex, shape (n,)
+        The loop gain at ``f``; each crossing is read from the two samples around it
+        (the mean of their |L| or arg L, at the geometric mean of their frequencies).
 
     Returns
     -------
     dict
-        "gain_margin_dB" and "phase_crossover_hz", "phase_margin_deg" (°) and
-        "gain_crossover_hz" (None where there is no crossing), a "warning" when one is below
-        `MIN_GAIN_MARGIN_DB` or `MIN_PHASE_MARGIN_DEG` (else None), and a "note".
+        "gain_margin_dB" and "phase_crossover_hz", "phase_margin_deg" (0–180°) and
+        "gain_crossover_hz" (None where there is no crossing), "warning" (the margins
+        below `MIN_GAIN_MARGIN_DB`, `MIN_PHASE_MARGIN_DEG`, or None) and "note".
 
     References
     ----------
@@ -285,15 +314,14 @@ def crossover_margins(f, L) -> dict:
 
     Examples
     --------
-    L = 2/(jω + 1)³: |L| = 1/4 at the phase crossover ω = √3 (12.04 dB), and the phase
-    margin 180° − 3·atan(√(2^(2/3) − 1)) = 67.6°:
+    L = 0.5/(z(z − 1)) at dt = 10 ms: GM −20 log10 0.5 = 6.02 dB at 1/(6 dt) = 16.7 Hz.
 
     >>> import numpy as np
-    >>> f = np.geomspace(1e-3, 10.0, 20001)
-    >>> found = crossover_margins(f, 2.0 / (2j * np.pi * f + 1) ** 3)
-    >>> [round(found[k], 2) for k in ("gain_margin_dB", "phase_crossover_hz",
-    ...                               "phase_margin_deg", "gain_crossover_hz")]
-    [12.04, 0.28, 67.6, 0.12]
+    >>> f = np.geomspace(0.01, 49.9, 4000)
+    >>> z = np.exp(2j * np.pi * f * 0.01)
+    >>> found = crossover_margins(f, 0.5 / (z * (z - 1)))
+    >>> abs(found["gain_margin_dB"] - 6.02) < 0.02, abs(found["phase_crossover_hz"] - 100 / 6) < 0.1
+    (True, True)
     """
     magnitude, phase = np.abs(L), np.unwrap(np.angle(L))
     gm, gm_f, pm, pm_f = None, None, None, None
@@ -303,21 +331,14 @@ def crossover_margins(f, L) -> dict:
         if gm is None or value < gm:
             gm, gm_f = value, float(np.sqrt(f[i] * f[i + 1]))
     for i in np.flatnonzero(np.sign(magnitude[1:] - 1) != np.sign(magnitude[:-1] - 1)):
-        value = abs(
-            math.degrees((0.5 * (phase[i] + phase[i + 1]) + np.pi + np.pi) % (2 * np.pi) - np.pi)
-        )
+        value = abs(math.degrees(0.5 * (phase[i] + phase[i + 1]) % (2 * np.pi) - np.pi))
         if pm is None or value < pm:
             pm, pm_f = value, float(np.sqrt(f[i] * f[i + 1]))
-    low = [
-        f"gain margin {gm:.1f} dB < {MIN_GAIN_MARGIN_DB:g} dB"
-        for _ in [0]
-        if gm is not None and gm < MIN_GAIN_MARGIN_DB
-    ]
-    low += [
-        f"phase margin {pm:.0f}° < {MIN_PHASE_MARGIN_DEG:g}°"
-        for _ in [0]
-        if pm is not None and pm < MIN_PHASE_MARGIN_DEG
-    ]
+    low = []
+    if gm is not None and gm < MIN_GAIN_MARGIN_DB:
+        low.append(f"gain margin {gm:.1f} dB < {MIN_GAIN_MARGIN_DB:g} dB")
+    if pm is not None and pm < MIN_PHASE_MARGIN_DEG:
+        low.append(f"phase margin {pm:.0f}° < {MIN_PHASE_MARGIN_DEG:g}°")
     return {
         "gain_margin_dB": gm,
         "phase_crossover_hz": gm_f,
