@@ -14,8 +14,11 @@ from its SUBSYSTEM_STATUS (through the gateway's /api/status) at the start and e
 4. a stalled browser: a WebSocket client that never reads (the gateway skips its frames,
    then drops it when it misses the WebSocket pings);
 5. the dome pages (docs/dome.md): the fisheye domemaster (180°, adaptive resolution) and
-   one projector's page of the shipped seed-000 calibration, frame rate and display
-   delay measured as in phase 2.
+   the three projector pages of the shipped seed-000 calibration (four windows), frame
+   rate and display delay measured as in phase 2, and how far the projector pages are
+   apart: per page the median of (simulation time drawn − the frame's wall-clock time)
+   from its frame log (``window.railride.drawn``), and the spread of those medians
+   (the pages' clocks against each other; 0 when they draw the same instant together).
 
 Chromium runs without the capability to raise its priority (as root it would lift its
 GPU and browser processes to nice −8, above the real-time loop), at ``--browser-nice``
@@ -133,6 +136,22 @@ def percentiles(values) -> str:
     return f"p50 {p50:.0f} ms, p99 {p99:.0f} ms, max {top:.0f} ms (n = {a.size})"
 
 
+def step_offsets(pages: dict) -> str:
+    """The projector pages against each other: each page's median of (simulation time
+    drawn − wall-clock time) at its frames (ms, relative to the first page's), and the
+    spread of the medians; "" for fewer than two pages."""
+    medians = {}
+    for name, data in pages.items():
+        log = np.array(data.get("drawn") or [], dtype=float).reshape(-1, 3)
+        if len(log):
+            medians[name] = float(np.median(1e3 * log[:, 1] - log[:, 0]))
+    if len(medians) < 2:
+        return ""
+    first = next(iter(medians.values()))
+    rows = ", ".join(f"{name} {m - first:+.0f} ms" for name, m in medians.items())
+    return f"median offsets {rows}; spread {max(medians.values()) - min(medians.values()):.0f} ms"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--phase", type=float, default=60.0, help="seconds per phase")
@@ -203,6 +222,7 @@ def main() -> None:
                     driver.switch_to.window(handle)
                     driver.execute_script(
                         "window.railride.delays.length = 0; window.railride.frames = 0;"
+                        " window.railride.drawn.length = 0;"
                     )
                 time.sleep(args.phase - 5.0)
                 out = {}
@@ -210,6 +230,7 @@ def main() -> None:
                     driver.switch_to.window(handle)
                     out[name] = driver.execute_script(
                         "return {delays: window.railride.delays, frames: window.railride.frames,"
+                        " drawn: window.railride.drawn,"
                         " scale: window.railrideView ? window.railrideView.resolution.scale : null}"
                     )
                 return out
@@ -245,9 +266,9 @@ def main() -> None:
             }
 
         phase("stalled WebSocket client", stall, 4)
-        dome_pages = {
-            "dome 180°": "view?projection=dome",
-            "projector": "view?projection=dome&projector=centre",
+        dome_pages = {"dome 180°": "view?projection=dome"} | {
+            f"proj. {name}": f"view?projection=dome&projector={name}"
+            for name in ("centre", "left", "right")
         }
         phase("dome pages open", lambda: open_pages(dome_pages), 5)
         final = status(url)
@@ -269,8 +290,11 @@ def main() -> None:
                 fps = data["frames"] / (phase_s - 5.0)
                 scale = f" at {100 * data['scale']:.0f} % resolution" if data.get("scale") else ""
                 print(
-                    f"      {page:10s} display delay {percentiles(data['delays'])}; {fps:.1f} frames/s{scale}"
+                    f"      {page:13s} display delay {percentiles(data['delays'])}; {fps:.1f} frames/s{scale}"
                 )
+            in_step = step_offsets({k: v for k, v in extra.items() if k.startswith("proj.")})
+            if in_step:
+                print(f"      projector pages in step: {in_step}")
         elif extra:
             print(f"      {extra}")
     d = final["dynamics"]
