@@ -161,7 +161,7 @@ def main() -> None:
     args = parser.parse_args()
     chosen = {int(k) for k in args.phases.split(",")}
     base = free_base()
-    total = args.warmup + len(chosen) * args.phase + 60
+    total = args.warmup + len(chosen) * (args.phase + 60) + 300  # s; stopped at the end anyway
     log = tempfile.NamedTemporaryFile("w+", suffix=".log", delete=False)
     sim = subprocess.Popen(
         [
