@@ -104,8 +104,8 @@ export class SimClock {
     this.offset = null;
   }
 
-  now() {
-    return performance.now() / 1000 - (this.offset ?? 0);
+  now() { // (after a resync, until the next sample: that of the last one, no extrapolation)
+    return this.offset === null ? this.lastSim : performance.now() / 1000 - this.offset;
   }
 }
 
