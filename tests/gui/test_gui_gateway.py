@@ -204,3 +204,37 @@ def test_a_100_hz_stream_goes_on_and_the_newest_state_is_forwarded():
     (the rate is estimated from 20). A burst between two drains of the socket is
     forwarded as its newest state, not its oldest."""
     asyncio.run(_stream_at_100_hz())
+
+
+async def _a_failing_drain_is_logged_once():
+    sim = Endpoint()
+    lines: list[str] = []
+    gateway = Gateway(SETTINGS, None, ("127.0.0.1", 0), [sim.address], log=lines.append)
+    gateway.listen(("127.0.0.1", 0))
+    handled = gateway.monitor.packet
+    failures = iter(range(3))
+
+    def packet(p, now):  # the first three packets fail, as a bug in handling them would
+        if next(failures, None) is not None:
+            raise ValueError("planted")
+        handled(p, now)
+
+    gateway.monitor.packet = packet
+    try:
+        for k in range(10):
+            sim.send(VehicleState(s=100.0 + k, speed=1.0), [gateway.link.address], 0.005 * k)
+            await asyncio.sleep(0.03)  # one drain per state
+        await asyncio.sleep(0.2)
+        assert gateway.errors == 3
+        assert [line for line in lines if "planted" in line] == [
+            "gui: error handling datagrams: ValueError: planted"
+        ]
+        assert gateway.monitor.latest is not None and gateway.monitor.latest["s"] == 109.0
+    finally:
+        gateway.close()
+        sim.close()
+
+
+@pytest.mark.slow
+def test_a_failure_handling_datagrams_is_logged_once_and_the_subscription_goes_on():
+    asyncio.run(_a_failing_drain_is_logged_once())
