@@ -2,8 +2,8 @@
 
 One asyncio process (Tornado: HTTP, static files and WebSocket in one event loop). The
 UDP socket is drained every `POLL_PERIOD` (some 700 datagrams a second arrive; waking
-for each would cost more than handling them); at most one plot sample per 20 ms goes to
-every browser, as one JSON text frame built once. Per browser (`railride.gui.clients`)
+for each would cost more than handling them); at most one plot sample per 20 ms, of the
+newest state drained, goes to every browser, as one JSON text frame built once. Per browser (`railride.gui.clients`)
 samples and status are newest-only while a write is pending (skipped frames counted),
 and events (run-state changes, P_CT, the alarm log, replies, scenario changes) queue in
 order, bounded, so a stalled or slow browser costs the gateway little and the
