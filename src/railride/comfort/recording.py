@@ -93,7 +93,7 @@ class WzRecords:
     >>> import numpy as np
     >>> t = np.arange(2500) / 200.0  # 12.5 s: one 10 s record and 2.5 s left over
     >>> records = WzRecords("vertical", 200.0, 10.0)
-    >>> records.process(9.81 + 0.1 * np.sin(2 * np.pi * 2.0 * t))
+    >>> records.process(1.0 + 0.1 * np.sin(2 * np.pi * 2.0 * t))
     >>> summary = records.summary()
     >>> summary["records"], summary["unused_s"], summary["line_spacing_hz"]
     (1, 2.5, 0.1)

@@ -70,14 +70,17 @@ EXAMPLES = Path(__file__).resolve().parents[3] / "examples"  # the shipped examp
 
 def scenario_choices(folders: list[Path]) -> dict[str, Path]:
     """The curving scenarios the operator may load, by label (``folder/name.toml``): the
-    shipped examples and the TOML files in ``folders``."""
+    shipped examples and the TOML files in ``folders``. Scenarios on wheel–rail contact
+    (``contact = "wheel-rail"``) are for ``railride run`` and not offered: the real-time car
+    follows the track."""
     from railride.files import read_toml
 
     choices = {}
     for folder in [EXAMPLES, *folders]:
         for path in sorted(Path(folder).glob("*.toml")) if Path(folder).is_dir() else []:
             try:
-                if read_toml(path).get("kind") == "curving":
+                data = read_toml(path)
+                if data.get("kind") == "curving" and data.get("contact", "follow") == "follow":
                     choices[f"{path.parent.name}/{path.name}"] = path.resolve()
             except (InputError, OSError):
                 continue
