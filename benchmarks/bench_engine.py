@@ -2,9 +2,9 @@
 
 10 s at 1 kHz, (1 − cos) bump H = 0.03 m, L = 1 m. Each method's error is measured
 against a fine reference (DOP853, rtol 1e-11, max_step L/V/40) on the 1 kHz output grid:
-peak car body acceleration and Wz (seed-001 form). The engine's time is the least process
-CPU time of 20 runs from scratch (discretisation included); each solve_ivp run is timed
-once. The batch of 64 speeds runs with the compiled loop and rail inputs per block
+peak car body acceleration and Wz (seed-001 form). Times are process CPU time (steadier
+than wall time on a shared machine): the engine's the least of 20 runs from scratch
+(discretisation included); each solve_ivp run is timed once. The batch of 64 speeds runs with the compiled loop and rail inputs per block
 (`RailInputs`), against the numpy time loop on whole records (the route before). Peak
 memory (the peak resident set of a fresh interpreter, imports included) for 1024 cases ×
 10 s: a Python loop of scipy.signal.lsim, one case at a time, against the engine with rail
@@ -108,7 +108,7 @@ def ivp(model, system, speed, method, **options):
         return np.concatenate([z, zdot])
 
     A, B, C, D = system.A, system.B, system.C[0], system.D[0]
-    start = time.perf_counter()
+    start = time.process_time()
     sol = solve_ivp(
         lambda t, x: A @ x + B @ inputs(t),
         (0.0, T[-1]),
@@ -118,7 +118,7 @@ def ivp(model, system, speed, method, **options):
         **options,
     )
     y = C @ sol.y + np.array([D @ inputs(t) for t in T])
-    return time.perf_counter() - start, y, sol.nfev
+    return time.process_time() - start, y, sol.nfev
 
 
 def errors(y, reference):

@@ -195,7 +195,7 @@ def _heat_axes(plan, rows) -> tuple[str, str] | None:
     named = {"speeds": "speed_km_h", "speeds_kmh": "speed_km_h"}
     columns = [named.get(k, k) for k in plan.study.grid]
     numeric = [c for c in columns if all(isinstance(r.get(c), (int, float)) for r in rows)]
-    return tuple(numeric) if len(numeric) == 2 and len(columns) == 2 else None
+    return (numeric[0], numeric[1]) if len(numeric) == 2 and len(columns) == 2 else None
 
 
 def _heat_map(plt, rows, axes, metric, label, title, folder) -> Path:
