@@ -1,0 +1,13 @@
+"""Every engine test starts from an empty discretisation cache: a model kept from an earlier
+test carries its modal form and powers of μ, and would skip the code that computes them."""
+
+import pytest
+
+from railride.engine.discretize import _cache
+
+
+@pytest.fixture(autouse=True)
+def fresh_discretisations():
+    _cache.clear()
+    yield
+    _cache.clear()
