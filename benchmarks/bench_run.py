@@ -1,7 +1,9 @@
 """`railride run examples/jungang-tilting.toml` as a whole command (a fresh interpreter:
 imports, the curving run, summary, timeseries.nc and every plot), against real time, numba's
 cache warm (one run first); and lateral.png alone, drawn with the traces decimated for
-display (`scenario.plots.envelope`) against drawing every sample, as before. Run:
+display (`scenario.plots.envelope`) against drawing every sample, as before. The whole
+command's CPU time (the child's user + system) is printed beside its wall time: on a
+shared machine the wall time follows the load. Run:
 
     PYTHONPATH=src .venv/bin/python benchmarks/bench_run.py
 """
@@ -9,6 +11,7 @@ display (`scenario.plots.envelope`) against drawing every sample, as before. Run
 from __future__ import annotations
 
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -23,11 +26,15 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "jungang-tilting.to
 RUNS = 3
 
 
-def whole_command(out: Path) -> float:
+def whole_command(out: Path) -> tuple[float, float]:
+    """Wall and CPU seconds (user + system of the child) of one whole command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     command = [sys.executable, "-m", "railride", "run", EXAMPLE, "--out", out, "--force", "--quiet"]
     subprocess.run(command, check=True)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
 
 
 def lateral(result, folder: Path, columns: int) -> float:
@@ -49,14 +56,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
         whole_command(out)  # numba's cache, matplotlib's font cache
-        walls = [whole_command(out) for _ in range(RUNS)]
+        walls, cpus = zip(*[whole_command(out) for _ in range(RUNS)], strict=True)
         with xr.open_dataset(out / "timeseries.nc") as data:
             simulated = float(data["time"][-1] - data["time"][0])
-        wall = min(walls)
+        wall, cpu = min(walls), min(cpus)
         print(
-            f"railride run jungang-tilting: {simulated:.1f} s simulated in {wall:.2f} s "
-            f"(best of {RUNS}: {', '.join(f'{w:.2f}' for w in walls)}): "
-            f"{simulated / wall:.0f}x real time as a whole command"
+            f"railride run jungang-tilting: {simulated:.1f} s simulated in {wall:.2f} s wall "
+            f"(best of {RUNS}: {', '.join(f'{w:.2f}' for w in walls)}), {cpu:.2f} s CPU: "
+            f"{simulated / wall:.0f}x real time as a whole command ({simulated / cpu:.0f}x "
+            "per CPU second)"
         )
         spec, source = curving.load_scenario(EXAMPLE)
         result = curving.run(spec, source)
