@@ -320,3 +320,18 @@ def test_state_space_of_an_assembled_oscillator_by_hand():
     np.testing.assert_allclose(system.D, [[0.0, 0.0], [k / m, c / m]])
     assert system.states == ("mass.z", "mass.z/dt")
     assert system.inputs == ("w:base", "wdot:base") and system.input_hold == ("rail", "rail")
+
+
+def test_a_defective_transition_matrix_is_refused_by_the_modal_path():
+    """A free mass (q̈ = f): Φ = [[1, dt], [0, 1]] is a Jordan block, its eigenvectors
+    parallel. "modal" refuses it; "auto" recurs and gives q = f t²/2 after a step force."""
+    A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    free = StateSpace(
+        A, B, np.array([[1.0, 0.0]]), np.zeros((1, 1)), ("q", "v"), ("f:push",), ("zoh",), ()
+    )
+    model = discretize(free, 0.01)
+    u = np.ones((1, 1, 50))
+    with pytest.raises(ValueError, match="ill-conditioned"):
+        simulate(model, u, method="modal")
+    t = np.arange(50) * 0.01
+    np.testing.assert_allclose(simulate(model, u)[0, 0], 0.5 * t**2, rtol=0, atol=1e-12)
