@@ -218,7 +218,7 @@ def _simulate(
     if method == "modal" and modal is None:
         raise ValueError("the modal form of this model is ill-conditioned; use recurrence")
     if modal:
-        y = _simulate_modal(model, modal, records, xi0, n_t)
+        y = _simulate_modal(modal, records, xi0, n_t)
     else:
         y = _recur(model, np.pad(records.block(0, n_u), ((0, 0), (0, 0), (0, n_t - n_u))), xi0)[0]
     return y.reshape(batch + y.shape[1:])
@@ -342,9 +342,7 @@ def _modal(model: DiscreteModel) -> _Modal | None:
     return cached[0]
 
 
-def _simulate_modal(
-    model: DiscreteModel, m: _Modal, records: InputBlocks, xi0: np.ndarray, n_t: int
-) -> np.ndarray:
+def _simulate_modal(m: _Modal, records: InputBlocks, xi0: np.ndarray, n_t: int) -> np.ndarray:
     """Forced stretch block by block of samples (the inputs asked for per block, the modal
     state carried over), then the free response in closed form."""
     n_cases, n_in, n_forced = records.shape
