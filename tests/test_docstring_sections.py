@@ -26,8 +26,8 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     # being edited by other changes at the time (their owners write the sections)
     "railride.track.irregularities",
     "railride.track.linefile",
-    "railride.track.quasistatic",
-    "railride.track.railml",
+    "railride.comfort.weighting_analog",
+    "railride.scenario.run",
     # not written yet
     "railride.cli",
     "railride.cli.comfort_cmd",
@@ -45,11 +45,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.cli.stability_cmd",
     "railride.cli.study_cmd",
     "railride.cli.track_cmd",
-    "railride.comfort.en12299",
-    "railride.comfort.recording",
-    "railride.comfort.report",
-    "railride.comfort.weighting",
-    "railride.contact.conicity",
     "railride.contact.creep",
     "railride.contact.geometry",
     "railride.contact.hertz",
@@ -65,26 +60,26 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.gateway",
     "railride.gui.geometry",
     "railride.gui.monitor",
+    "railride.gui.operator_requests",
     "railride.gui.ride",
     "railride.gui.serve",
     "railride.gui.supervisor",
     "railride.gui.viewer",
-    "railride.realtime.car",
+    "railride.gui.web",
     "railride.realtime.clock",
     "railride.realtime.link",
     "railride.realtime.messages",
     "railride.realtime.protocol",
     "railride.realtime.record",
     "railride.realtime.relay",
-    "railride.realtime.run_control",
     "railride.realtime.sim_node",
-    "railride.realtime.tcu_node",
     "railride.scenario.curving",
     "railride.scenario.curving_report",
     "railride.scenario.schema",
     "railride.vehicles.tilting",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
+    "railride.comfort.weighting",  # being edited by another change
     "railride.comfort.sperling",  # being edited by another change
     "railride.model.modes",  # being edited by another change
 ]

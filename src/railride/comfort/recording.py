@@ -106,7 +106,13 @@ class WzRecords:
         self.records: list[dict[str, Any]] = []
 
     def process(self, x: np.ndarray) -> None:
-        """Evaluate every record that the next chunk ``x`` (m/s², 1-D) completes."""
+        """Evaluate every record that the next chunk completes.
+
+        Parameters
+        ----------
+        x : ndarray, shape (n,)
+            The next samples of the channel (m/s²).
+        """
         buf = np.concatenate((self.held, x))
         whole = buf.size // self.n
         for k in range(whole):
@@ -118,7 +124,16 @@ class WzRecords:
 
     def summary(self) -> dict[str, Any]:
         """Max and mean of each family over the records, each record's values, the bands,
-        the record length and line spacing, and the seconds not evaluated."""
+        the record length and line spacing, and the seconds not evaluated.
+
+        Returns
+        -------
+        dict
+            "direction"; "record_s", "unused_s" (s); "records" (count);
+            "line_spacing_hz" (Hz); "mean_removed"; "bands_hz" (Hz, per form); per family
+            of WZ_FAMILIES {"max", "mean", "values"} (Wz); "rating" (Sperling's words for
+            the per-line max).
+        """
         unused = self.held.size
         if not self.records and unused:
             self._evaluate(self.held)

@@ -346,7 +346,13 @@ class StreamingChannel:
         return np.maximum(c[ends - g0] - c[ends - g0 - m], 0.0) / m
 
     def process(self, x: np.ndarray) -> None:
-        """Add the next chunk ``x`` (unweighted, m/s², 1-D) to the statistics."""
+        """Add the next chunk to the statistics.
+
+        Parameters
+        ----------
+        x : ndarray, shape (n,)
+            The next samples, unweighted (m/s²).
+        """
         st = self.st
         a_w = self.filter.process(x)
         sq = a_w * a_w

@@ -448,9 +448,21 @@ class RealtimeCar:
         return tuple(self.x[self.body_rows[name]].tolist())
 
     def bolster_angles(self) -> tuple[float, ...]:
-        """Bolster angles, front and rear (rad)."""
+        """Bolster angles, front and rear.
+
+        Returns
+        -------
+        tuple of float
+            The servo angles (rad); (0.0, 0.0) for a car without tilt.
+        """
         return tuple(self.servo[0].tolist()) or (0.0, 0.0)
 
     def bolster_torques(self) -> tuple[float, ...]:
-        """Bolster actuator loads, front and rear (N·m)."""
+        """Bolster actuator loads, front and rear.
+
+        Returns
+        -------
+        tuple of float
+            The actuator torques (N·m); (0.0, 0.0) for a car without tilt.
+        """
         return tuple(self.y[self.torque_rows].tolist()) or (0.0, 0.0)

@@ -24,7 +24,19 @@ class VerticalCar:
     left: the car body floor's vertical acceleration (m/s², z up, g not included) at the
     car centre and under the driver's seat (``seat_x``, m ahead of the centre), the car
     body's bounce (m) and pitch (rad, about y left: nose down positive) relative to the
-    track, and their rates."""
+    track, and their rates.
+
+    Parameters
+    ----------
+    vehicle : railride.vehicles.Vehicle
+        The vertical vehicle (layout "two-bogie-vertical").
+    seat_x : float
+        The driver's seat ahead of the car centre (m).
+    dt : float
+        Time step (s) of the exact discretisation (`railride.engine.discretize`).
+    rails : ndarray, shape (n, 7)
+        The tilting car's rail table (`RealtimeCar`), a row per grid point along s.
+    """
 
     def __init__(self, vehicle: Vehicle, seat_x: float, dt: float, rails: np.ndarray):
         model = assemble(vehicle.description)

@@ -60,23 +60,60 @@ WHEELSETS = tuple(f"wheelset_{n}" for n in range(1, 5))
 
 @dataclass(frozen=True)
 class ContactCar:
-    """The car on contact: its dynamics and the loads the kernel takes as a force."""
+    """The car on contact: its dynamics and the loads the kernel takes as a force.
+
+    Attributes
+    ----------
+    dynamics : Dynamics
+        The full vehicle's compiled model (`railride.multibody.dynamics.system.build`).
+    tilt_k : ndarray, shape (ndof, n_bolsters)
+        K_w of the bolster inputs (N/rad on lateral, N·m/rad on rotational coordinates).
+    tilt_c : ndarray, shape (ndof, n_bolsters)
+        C_w of the bolster inputs (N·s/rad, N·m·s/rad).
+    roll_load : ndarray, shape (ndof,)
+        Generalised force per unit frame roll acceleration (kg·m on lateral, kg·m² on roll
+        coordinates: m·h and −I).
+    yaw_load : ndarray, shape (ndof,)
+        Generalised force per unit frame yaw acceleration (−I, kg·m²).
+    floor_dz : float
+        The floor point above the car body CG (m; negative: below).
+    nadal : float
+        Nadal's Y/Q limit at the flange's steepest angle and μ (dimensionless).
+    torque_rows : tuple
+        Per bolster (Q, V, W, Wd), Q and V shape (ndof,): its reaction torque (N·m) as
+        Q·q + V·q̇ + W·φ_b + Wd·φ̇_b.
+    """
 
     dynamics: Dynamics
-    tilt_k: np.ndarray  # (ndof, n_bolsters) N/rad, N·m/rad: K_w of the bolster inputs
-    tilt_c: np.ndarray  # (ndof, n_bolsters) N·s/rad: C_w
-    roll_load: np.ndarray  # (ndof,) generalised force per unit frame roll acceleration
-    yaw_load: np.ndarray  # (ndof,) per unit frame yaw acceleration
-    floor_dz: float  # m, the floor point above the car body CG (negative: below)
-    nadal: float  # Nadal's Y/Q limit at the flange's steepest angle and μ
-    torque_rows: tuple  # per bolster (Q, V (ndof,), W, Wd): its reaction (N·m)
+    tilt_k: np.ndarray
+    tilt_c: np.ndarray
+    roll_load: np.ndarray
+    yaw_load: np.ndarray
+    floor_dz: float
+    nadal: float
+    torque_rows: tuple
 
     def signal(self, name: str, x: np.ndarray, dx: np.ndarray, a_nc) -> np.ndarray:
-        """A plant signal of `curving.outputs_for` at states ``x`` and their rates ``dx``
-        (nstate,) or (n, nstate), the frame's non-compensated acceleration ``a_nc`` (m/s²):
-        "floor_ay" and "sensor_ay" (specific force along the body's y: relative
-        acceleration + a_nc + g·roll, the floor 1.1 m above rail), "car_roll" (rad, to the
-        track plane)."""
+        """A plant signal of `curving.outputs_for` from the states and their rates.
+
+        Parameters
+        ----------
+        name : {"floor_ay", "sensor_ay", "car_roll"}
+            "floor_ay" and "sensor_ay": specific force along the car body's (the front
+            bogie's) y, relative acceleration + a_nc + g·roll, the floor 1.1 m above rail;
+            "car_roll": the car body's roll to the track plane.
+        x : ndarray, shape (nstate,) or (n, nstate)
+            States (coordinates in m and rad, then their rates).
+        dx : ndarray, shape (nstate,) or (n, nstate)
+            Their time derivatives.
+        a_nc : float or ndarray, shape (n,)
+            The frame's non-compensated acceleration (m/s²).
+
+        Returns
+        -------
+        float or ndarray, shape (n,)
+            The signal (m/s² or rad).
+        """
         dyn = self.dynamics
         n = dyn.ndof
         if name == "car_roll":
@@ -161,9 +198,19 @@ def contact_car(vehicle, source: str, floor_height: float) -> ContactCar:
 
 @dataclass(frozen=True)
 class Records:
-    """A run on contact: times (s) from the section's start every CHUNK_S, the comfort
-    channels by name (``curving.outputs_for``'s), the safety quantities by name (per
-    wheelset and wheel, `wheel_safety`) and the limits."""
+    """A run on contact, recorded every CHUNK_S.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Times from the section's start (s).
+    outputs : dict of str to ndarray, shape (n,)
+        The comfort channels by name (``curving.outputs_for``'s; m/s², rad, rad/s).
+    safety : dict of str to ndarray
+        The safety quantities by name, per wheelset and wheel (`wheel_safety`'s).
+    limits : dict of str to float
+        The limits: "nadal" (Y/Q) and "prudhomme_N" (N, 10 kN + P/3).
+    """
 
     t: np.ndarray
     outputs: dict[str, np.ndarray]

@@ -26,6 +26,33 @@ FINEST_DT = 1e-4  # s: a finer step is named as the cause of a run too long
 
 
 class TiltSection(Strict):
+    """The ``[tilt]`` section: the tilt controller (`railride.control.tilt.TiltSettings`).
+
+    Attributes
+    ----------
+    strategy : str, default "precedence"
+        One of `railride.control.tilt.STRATEGIES`.
+    compensation : float, default 0.65
+        Compensation ratio C (0–1) of the non-compensated acceleration; 0: no tilt.
+    filter_hz : float, default 0.5
+        Corner of the second-order Butterworth low-pass (Hz).
+    loop_rate : float, default 0.4
+        Integral rate of the nulling loop (1/s; docs/tilt.md: margins).
+    precedence_m : float or None
+        Distance of the precedence sensor ahead of this car (m); None: this car's front
+        bogie from the leading one.
+    preview_s : float or None
+        Preview time (s); None: the servo's lag 2ζ/ω_a.
+    position_error_m : float, default 0.0
+        Track-database position error of the preview (m).
+    deadband_deg : float, default 0.2
+        Commands below it are zeroed (degrees).
+    max_angle_deg : float or None
+        Tilt limit (degrees); None: the vehicle's ``tilt.max_angle_deg``.
+    assess : list of str
+        Strategies to run again for the assessment table.
+    """
+
     strategy: str = "precedence"
     compensation: float = 0.65
     filter_hz: float = Field(default=0.5, gt=0)
@@ -41,11 +68,38 @@ class TiltSection(Strict):
 
 
 class Train(Strict):
+    """The ``[train]`` section.
+
+    Attributes
+    ----------
+    cars : int, default 6
+        Cars in the train (TTX: the 6-car prototype).
+    position : int, default 1
+        This car's place in the train, 1 = leading.
+    """
+
     cars: int = Field(default=6, ge=1)  # TTX: 6-car prototype
     position: int = Field(default=1, ge=1)  # this car, 1 = leading
 
 
 class Irregularity(Strict):
+    """The ``[irregularity]`` section: random vertical, alignment and cross-level
+    irregularities synthesised from a standard spectrum (`railride.track.irregularities`).
+
+    Attributes
+    ----------
+    enabled : bool, default True
+        False: the ideal track.
+    family : str, default "german"
+        Spectrum family, "fra" or "german".
+    level : str or int, default "low"
+        FRA class 1–6 or German "low"/"high".
+    seed : int, default 1
+        Seed of the random phases.
+    wavelength_min, wavelength_max : float or None
+        Wavelength band (m); None: the family's band.
+    """
+
     enabled: bool = True
     family: str = "german"
     level: str | int = "low"
@@ -55,6 +109,34 @@ class Irregularity(Strict):
 
 
 class CurvingScenario(Strict):
+    """A curving scenario file (``kind = "curving"``; docs/files.md).
+
+    Attributes
+    ----------
+    kind : str
+        "curving".
+    name : str, default "curving"
+        The run's name.
+    vehicle : str
+        Vehicle, shipped name or path.
+    line : str
+        Line, shipped name or path.
+    speed_kmh : float or None
+        Speed (km/h); None: the line speed.
+    start_km, end_km : float or None
+        Section of the line run (km); None: its start, its end.
+    dt : float, default 0.001
+        Time step (s), at most COARSEST_DT.
+    contact : str, default "follow"
+        The wheelsets' model, one of CONTACTS.
+    tilt : TiltSection
+        The tilt controller.
+    train : Train
+        The train and this car's place in it.
+    irregularity : Irregularity
+        The track irregularities.
+    """
+
     kind: str
     name: str = "curving"
     vehicle: str
@@ -70,6 +152,27 @@ class CurvingScenario(Strict):
 
 
 def load_scenario(path: Path) -> tuple[CurvingScenario, str]:
+    """Read and check a curving scenario file.
+
+    Parameters
+    ----------
+    path : Path
+        The scenario file (TOML).
+
+    Returns
+    -------
+    scenario : CurvingScenario
+        The checked scenario.
+    source : str
+        ``path`` as the errors name it.
+
+    Raises
+    ------
+    InputError
+        A field out of range or unknown: ``dt`` above COARSEST_DT, ``contact``,
+        ``tilt.compensation`` outside 0–1, ``tilt.strategy`` / ``tilt.assess``,
+        ``tilt.max_angle_deg`` ≤ 0, ``train.position`` beyond ``train.cars``.
+    """
     source = str(path)
     scenario = validate(CurvingScenario, read_toml(path), source)
     if scenario.dt > COARSEST_DT:

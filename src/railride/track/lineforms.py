@@ -53,7 +53,24 @@ Row = Mapping[str, Any]  # one TOML table or CSV row of the file
 
 
 class Reader:
-    """Typed access to one table of the file, with errors naming source, element and key."""
+    """Typed access to one table of the file, with errors naming source, element and key.
+
+    Parameters
+    ----------
+    source : str or None
+        The file, named by the errors.
+    where : str
+        The table's label in the errors, e.g. "element[3]" ("" for the top level).
+    table : Mapping
+        The table (TOML) or row (CSV), key to value.
+    allowed : set of str
+        The keys it may have.
+
+    Raises
+    ------
+    InputError
+        ``table`` has a key not in ``allowed``.
+    """
 
     def __init__(self, source: str | None, where: str, table: Row, allowed: set[str]):
         self.source, self.where, self.t = source, where, table
@@ -62,13 +79,36 @@ class Reader:
             raise self.error(f"unknown key; expected one of {sorted(allowed)}", unknown[0])
 
     def error(self, message: str, key: str) -> InputError:
-        """An InputError naming the source and ``where.key``."""
+        """An InputError naming the source and ``where.key``.
+
+        Parameters
+        ----------
+        message : str
+            What is wrong and what was expected.
+        key : str
+            The key in this table.
+
+        Returns
+        -------
+        InputError
+            The error, to raise.
+        """
         return InputError(
             message, source=self.source, key=f"{self.where}.{key}" if self.where else key
         )
 
     def has(self, key: str) -> bool:
-        """Whether ``key`` is given (an empty CSV cell is not)."""
+        """Whether ``key`` is given (an empty CSV cell is not).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+
+        Returns
+        -------
+        bool
+        """
         return key in self.t and self.t[key] != ""
 
     def num(
@@ -79,7 +119,30 @@ class Reader:
         positive: bool = False,
         allow_inf: bool = False,
     ) -> float:
-        """``key`` as a number (``default`` if absent; required without one)."""
+        """``key`` as a number (``default`` if absent; required without one).
+
+        Parameters
+        ----------
+        key : str
+            The key; one starting with "radius" must be at least MIN_RADIUS_M in size.
+        default : float, optional
+            The value if absent; None: the key is required.
+        positive : bool, default False
+            Whether the value must be > 0.
+        allow_inf : bool, default False
+            Whether ±inf is accepted (a straight's radius).
+
+        Returns
+        -------
+        float
+            The value, in the file's unit (the key's suffix: m, mm, km).
+
+        Raises
+        ------
+        InputError
+            Missing without a default, not a number, NaN, infinite (unless allowed), not
+            positive (if required), or a radius below MIN_RADIUS_M.
+        """
         if not self.has(key):
             if default is None:
                 raise self.error("missing; expected a number", key)
@@ -104,7 +167,26 @@ class Reader:
     def text(
         self, key: str, default: str | None = None, choices: Sequence[str] | None = None
     ) -> str:
-        """``key`` as text, one of ``choices`` if given (``default`` if absent)."""
+        """``key`` as text, one of ``choices`` if given (``default`` if absent).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        default : str, optional
+            The value if absent; None: the key is required.
+        choices : sequence of str, optional
+            The values allowed; None: any.
+
+        Returns
+        -------
+        str
+
+        Raises
+        ------
+        InputError
+            Missing without a default, or not one of ``choices``.
+        """
         if not self.has(key):
             if default is None:
                 raise self.error(
@@ -120,11 +202,51 @@ class Reader:
 def table_readers(
     source: str | None, table: str, rows: list[Row], allowed: set[str]
 ) -> list[Reader]:
+    """A `Reader` per row of a table array, labelled ``table[n]`` from n = 1.
+
+    Parameters
+    ----------
+    source : str or None
+        The file, named by the errors.
+    table : str
+        The table array's name, e.g. "curve".
+    rows : list of Mapping
+        Its rows.
+    allowed : set of str
+        The keys each may have.
+
+    Returns
+    -------
+    list of Reader
+    """
     return [Reader(source, f"{table}[{n}]", row, allowed) for n, row in enumerate(rows, start=1)]
 
 
 def elements_form(source: str | None, rows: list[Row], start_km: float) -> list[Element]:
-    """Elements form: position each element, then fill transition ends from neighbours."""
+    """Elements form: position each element, then fill transition ends from neighbours.
+
+    Parameters
+    ----------
+    source : str or None
+        The file, named by the errors.
+    rows : list of Mapping
+        The ``[[element]]`` tables in order along the line (keys in docs/track.md: lengths
+        in m, kilometre posts in km, radii in m, cant in mm).
+    start_km : float
+        Kilometre post of the line's start (km).
+
+    Returns
+    -------
+    list of Element
+        The elements along the line (SI: m, 1/m, cant in m).
+
+    Raises
+    ------
+    InputError
+        An unknown type or key, elements that overlap or leave a gap, neither or both of
+        ``length_m`` and ``end_km``, posts out of order, or two transitions in a row
+        without their ends given.
+    """
     specs: list[tuple[Reader, str, float]] = []
     km = start_km
     for n, row in enumerate(rows, start=1):
@@ -264,7 +386,33 @@ def _signed_cant(
 def curves_form(
     source: str | None, rows: list[Row], start_km: float, head: Reader, spacing: float
 ) -> list[Element]:
-    """Curves form: straight – transition – arc – transition – straight … from the posts."""
+    """Curves form: straight – transition – arc – transition – straight … from the posts.
+
+    Parameters
+    ----------
+    source : str or None
+        The file, named by the errors.
+    rows : list of Mapping
+        The ``[[curve]]`` tables: kilometre posts BTC, BCC, ECC, ETC (km), radius (m),
+        cant (mm), direction, transition shape.
+    start_km : float
+        Kilometre post of the line's start (km).
+    head : Reader
+        The file's top level: its ``transition`` (default shape) and ``end_km``.
+    spacing : float
+        The rail spacing (m); not used by the alignment.
+
+    Returns
+    -------
+    list of Element
+        The elements along the line (SI: m, 1/m, cant in m).
+
+    Raises
+    ------
+    InputError
+        Posts out of order or overlapping the previous curve, a zero-length transition,
+        an unknown key or value.
+    """
     shape = head.text("transition", "clothoid", choices=TRANSITIONS)
     elements: list[Element] = []
     km = start_km
