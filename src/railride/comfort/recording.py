@@ -91,9 +91,10 @@ class WzRecords:
     Examples
     --------
     >>> import numpy as np
+    >>> from railride.constants import G
     >>> t = np.arange(2500) / 200.0  # 12.5 s: one 10 s record and 2.5 s left over
     >>> records = WzRecords("vertical", 200.0, 10.0)
-    >>> records.process(9.81 + 0.1 * np.sin(2 * np.pi * 2.0 * t))
+    >>> records.process(G + 0.1 * np.sin(2 * np.pi * 2.0 * t))  # gravity: the mean, removed
     >>> summary = records.summary()
     >>> summary["records"], summary["unused_s"], summary["line_spacing_hz"]
     (1, 2.5, 0.1)
