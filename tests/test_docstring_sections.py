@@ -25,7 +25,6 @@ PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per pac
 TO_DO = [  # modules whose public functions and classes still lack these sections
     # being edited by other changes at the time (their owners write the sections)
     "railride.track.irregularities",
-    "railride.track.linefile",
     "railride.comfort.weighting_analog",
     "railride.scenario.run",
     # not written yet
@@ -45,11 +44,7 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.cli.stability_cmd",
     "railride.cli.study_cmd",
     "railride.cli.track_cmd",
-    "railride.contact.creep",
     "railride.contact.geometry",
-    "railride.contact.hertz",
-    "railride.contact.kik_piotrowski",
-    "railride.contact.profiles",
     "railride.gui.access",
     "railride.gui.alarms",
     "railride.gui.clients",
@@ -80,8 +75,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change
-    "railride.comfort.sperling",  # being edited by another change
-    "railride.model.modes",  # being edited by another change
 ]
 
 

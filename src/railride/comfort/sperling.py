@@ -93,6 +93,12 @@ class SperlingResult:
     line_spacing_hz: float
 
     def as_dict(self) -> dict[str, Any]:
+        """The result as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return asdict(self)
 
 

@@ -28,8 +28,17 @@ _NU = np.array(_T["nu"])
 
 @dataclass(frozen=True)
 class Polach:
-    """Polach (2005) parameters: reduction factors kA, kS, static friction μ0, falling friction
-    μ = μ0((1 − A) e^(−B w) + A) with the slip velocity w (m/s)."""
+    """Polach (2005) parameters; falling friction μ = μ0((1 − A) e^(−B w) + A), w slip velocity.
+
+    Attributes
+    ----------
+    kA, kS : float
+        Reduction factors of Kalker's coefficient in the areas of adhesion and slip.
+    mu0 : float
+        Static friction coefficient μ0.
+    A, B : float
+        Limit friction at infinite slip velocity over μ0; the rate of its fall (s/m).
+    """
 
     kA: float
     kS: float

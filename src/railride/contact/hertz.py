@@ -26,7 +26,20 @@ _RATIO = (ellipe(_M) / _K**2 - ellipk(_M)) / (ellipk(_M) - ellipe(_M))
 
 @dataclass(frozen=True)
 class Ellipse:
-    """Hertz contact: semi-axes a (rolling direction), b (m), peak pressure p0 (Pa), approach (m)."""
+    """Hertz contact: semi-axes a (rolling direction), b (m), peak pressure p0 (Pa), approach (m).
+
+    Attributes
+    ----------
+    a, b : ndarray
+        Semi-axes along the rolling direction and across it (m).
+    p0 : ndarray
+        Peak pressure (Pa).
+    approach : ndarray
+        Approach δ of the two bodies (m).
+    m, n : ndarray
+        Hertz coefficients: a and b over (3N / (4E*(A + B)))^(1/3) (dimensionless; both 1
+        for a circle).
+    """
 
     a: np.ndarray
     b: np.ndarray

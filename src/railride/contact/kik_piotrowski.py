@@ -32,7 +32,23 @@ _W = np.concatenate([0.25 * np.pi * _GW, 0.25 * np.pi * _GW])  # 1/r is log-sing
 
 @dataclass(frozen=True)
 class Patch:
-    """A Kik–Piotrowski patch: strip centres y and half-lengths l (m), peak pressure p0 (Pa), approach (m)."""
+    """A Kik–Piotrowski patch: strip centres y and half-lengths l (m), peak pressure p0 (Pa), approach (m).
+
+    Attributes
+    ----------
+    y : ndarray, shape (n,)
+        Strip centres, the uniform lateral grid (m).
+    half_length : ndarray, shape (n,)
+        Half-length of each strip along the rolling direction (m; 0 outside the patch).
+    dy : float
+        Strip width, the grid step (m).
+    p0 : float
+        Peak pressure (Pa).
+    approach : float
+        Approach δ (m).
+    epsilon : float
+        Virtual penetration over approach (dimensionless).
+    """
 
     y: np.ndarray
     half_length: np.ndarray

@@ -37,7 +37,21 @@ SHIPPED = {
 
 @dataclass(frozen=True)
 class Profile:
-    """One wheel or rail profile: s (m, increasing, + towards the field side), z (m), see module doc."""
+    """One wheel or rail profile: s (m, increasing, + towards the field side), z (m), see module doc.
+
+    Attributes
+    ----------
+    name : str
+        The profile's name.
+    kind : {"wheel", "rail"}
+        Which it is.
+    s : ndarray, shape (n,)
+        Lateral coordinate (m), strictly increasing, + towards the field side.
+    z : ndarray, shape (n,)
+        Rail: head height, up (m); wheel: radius increase over the taping-line radius (m).
+    source : str
+        Where it was read from (a shipped name or a file).
+    """
 
     name: str
     kind: str

@@ -54,8 +54,14 @@ class Mode:
     roots: tuple[complex, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: complex numbers as [real, imag] pairs, participation as
-        {"dof", "share"} records."""
+        """The mode as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+            The attributes by name; complex numbers as [real, imag] pairs, participation
+            as {"dof", "share"} records.
+        """
         d = asdict(self)
         d["eigenvalue"] = [self.eigenvalue.real, self.eigenvalue.imag]
         d["roots"] = [[r.real, r.imag] for r in self.roots]

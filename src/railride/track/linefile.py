@@ -64,7 +64,13 @@ _TABLES = ("element", "curve", "gradient", "speed")
 
 
 def shipped_lines() -> list[str]:
-    """Names of the lines shipped with railride (``railride/track/lines/*.toml``)."""
+    """Names of the lines shipped with railride (``railride/track/lines/*.toml``).
+
+    Returns
+    -------
+    list of str
+        The names, sorted, without ``.toml``.
+    """
     return sorted(
         p.name[:-5]
         for p in resources.files("railride.track").joinpath("lines").iterdir()
