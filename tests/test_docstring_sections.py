@@ -61,17 +61,12 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.supervisor",
     "railride.gui.viewer",
     "railride.gui.web",
-    "railride.realtime.clock",
     "railride.realtime.link",
-    "railride.realtime.messages",
-    "railride.realtime.protocol",
-    "railride.realtime.record",
     "railride.realtime.relay",
     "railride.realtime.sim_node",
     "railride.scenario.curving",
     "railride.scenario.curving_report",
     "railride.scenario.schema",
-    "railride.vehicles.tilting",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change

@@ -122,7 +122,13 @@ class Durations:
         return i
 
     def add(self, ns: int) -> None:
-        """Count one duration (ns; negative counts as 0)."""
+        """Count one duration.
+
+        Parameters
+        ----------
+        ns : int
+            The duration (ns; negative counts as 0).
+        """
         self.counts[self._bin(ns)] += 1
         self.n += 1
         if ns > self.max_ns:
@@ -161,7 +167,13 @@ class Durations:
         return float(counts[self._bin(ns) :].sum() / self.n)
 
     def summary(self) -> dict[str, float]:
-        """p50, p99, max (µs) and the count; empty if none."""
+        """The percentiles and the maximum.
+
+        Returns
+        -------
+        dict
+            "p50", "p99", "max" (µs) and "n" (count); empty if none was counted.
+        """
         if not self.n:
             return {}
         cumulative = np.cumsum(np.frombuffer(self.counts, dtype=np.int64))
@@ -183,7 +195,15 @@ class StepStats:
     ``overruns``): a tick of the grid was missed. A deadline miss is a step that ended
     after the next tick was due (lateness + compute > period), the stricter count. Both
     are counted apart during the first ``warmup`` (s) of steps, which the percentiles
-    leave out."""
+    leave out.
+
+    Parameters
+    ----------
+    period : float
+        The step period (s).
+    warmup : float, default 1.0
+        The warm-up (s).
+    """
 
     def __init__(self, period: float, warmup: float = 1.0):
         self.period_ns = int(round(period * 1e9))
@@ -201,7 +221,15 @@ class StepStats:
         return self.steps > self.warmup_steps
 
     def add(self, compute_ns: int, late_ns: int) -> None:
-        """Count one step: its compute time and its start lateness (ns)."""
+        """Count one step.
+
+        Parameters
+        ----------
+        compute_ns : int
+            Its compute time (ns).
+        late_ns : int
+            Its start lateness behind its tick (ns).
+        """
         recent_compute, recent_late = self._recent
         i = self.steps % len(recent_compute)
         recent_compute[i], recent_late[i] = compute_ns, late_ns
@@ -222,7 +250,14 @@ class StepStats:
                     self.overruns_warmup += 1
 
     def recent_max(self) -> tuple[float, float]:
-        """Largest compute time and lateness (s) over the last second of steps."""
+        """The worst step of the last second.
+
+        Returns
+        -------
+        compute, lateness : float
+            Largest compute time and lateness (s) over the last second of steps; 0.0 before
+            the first.
+        """
         n = min(self.steps, len(self._recent[0]))
         if not n:
             return 0.0, 0.0
@@ -230,8 +265,16 @@ class StepStats:
         return compute, lateness
 
     def summary(self) -> dict[str, Any]:
-        """Percentiles (µs) after warm-up, overrun and deadline-miss counts, and the share
-        of the ticks after warm-up that started ≥ 1, 10 and 50 ms late (`LATE_MS`)."""
+        """Percentiles after warm-up, overrun and deadline-miss counts, late shares.
+
+        Returns
+        -------
+        dict
+            "steps", "overruns", "overruns_warmup", "deadline_misses",
+            "deadline_misses_warmup" (counts); "compute_us", "lateness_us"
+            (`Durations.summary`, µs); "late_share": per "<ms>ms" of `LATE_MS` the share of
+            the ticks after warm-up that started at least that late.
+        """
         return {
             "steps": self.steps,
             "overruns": self.overruns,

@@ -16,7 +16,53 @@ from railride.realtime.layouts import MsgType
 
 @dataclass(frozen=True)
 class VehicleState:
-    """Dynamics → all: where the car is and how it moves."""
+    """Dynamics → all: where the car is and how it moves.
+
+    Attributes
+    ----------
+    s : float
+        Car centre position along the line (m).
+    km : float
+        Kilometre post at the car centre (km).
+    speed : float
+        Train speed (m/s).
+    accel : float
+        Train longitudinal acceleration (m/s²).
+    curvature : float
+        Track curvature at the car centre (> 0 left) (1/m).
+    cant_angle : float
+        Track cant angle at the car centre (rad).
+    track_accel : float
+        Track-plane lateral acceleration a_t (y left) (m/s²).
+    car_body : tuple of 6 float
+        Car body y, roll, yaw, then their rates, relative to the track frame (m, rad, m/s,
+        rad/s).
+    bogie_1 : tuple of 6 float
+        Front bogie, same order (m, rad, m/s, rad/s).
+    bogie_2 : tuple of 6 float
+        Rear bogie, same order (m, rad, m/s, rad/s).
+    bolster : tuple of 2 float
+        Bolster tilt angles, front and rear (rad).
+    seat_force : tuple of 3 float
+        Specific force at the driver's seat, cab axes x, y, z (m/s²).
+    seat_rate : tuple of 3 float
+        Angular rates p, q, r of the car body, cab axes (rad/s).
+    seat_attitude : tuple of 3 float
+        Absolute car body roll, pitch, yaw (heading) (rad).
+    body_ay : float
+        Car body floor lateral specific force at the car centre (y left), where EN 12299
+        measures (m/s²).
+    body_az : float
+        Car body floor vertical acceleration at the car centre (z up, g not included; the
+        vertical car) (m/s²).
+    car_body_vertical : tuple of 4 float
+        Car body bounce and pitch (about y left, nose down positive) relative to the track,
+        then their rates (the vertical car) (m, rad, m/s, rad/s).
+    flags : int
+        VehicleFlag bits.
+    run_state : int (RunState)
+        RunState of the run.
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.VEHICLE_STATE
     s: float = 0.0  # m
@@ -42,7 +88,21 @@ class VehicleState:
 
 @dataclass(frozen=True)
 class TrackPreview:
-    """Dynamics → TCU, view: the track ahead of the car."""
+    """Dynamics → TCU, view: the track ahead of the car.
+
+    Attributes
+    ----------
+    s0 : float
+        Position of the first point (m).
+    ds : float
+        Spacing of the points (m).
+    curvature : tuple of 64 float
+        Curvature at s0 + i·ds (1/m).
+    cant_angle : tuple of 64 float
+        Cant angle at s0 + i·ds (rad).
+    speed_limit : tuple of 64 float
+        Line speed at s0 + i·ds (m/s).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.TRACK_PREVIEW
     s0: float = 0.0  # m
@@ -54,7 +114,31 @@ class TrackPreview:
 
 @dataclass(frozen=True)
 class TcuSensor:
-    """Dynamics → TCU: what the tilt control unit's sensors read."""
+    """Dynamics → TCU: what the tilt control unit's sensors read.
+
+    Attributes
+    ----------
+    s : float
+        Car centre position along the line (m).
+    speed : float
+        Train speed (m/s).
+    bogie_ay : float
+        Front bogie lateral specific force (y left) (m/s²).
+    bogie_yaw_rate : float
+        Front bogie yaw rate (absolute, z up) (rad/s).
+    bogie_roll_rate : float
+        Front bogie roll rate (absolute) (rad/s).
+    body_ay : float
+        Car body floor lateral specific force (y left) (m/s²).
+    body_roll : float
+        Car body roll relative to the track plane (rad).
+    body_roll_rate : float
+        Car body roll rate (absolute) (rad/s).
+    bolster_angle : tuple of 2 float
+        Measured bolster angles, front and rear (rad).
+    bolster_torque : tuple of 2 float
+        Bolster actuator loads, front and rear (N·m).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.TCU_SENSOR
     s: float = 0.0  # m
@@ -71,7 +155,19 @@ class TcuSensor:
 
 @dataclass(frozen=True)
 class TiltCommand:
-    """TCU → dynamics: bolster angle commands."""
+    """TCU → dynamics: bolster angle commands.
+
+    Attributes
+    ----------
+    echo_seq : int
+        Seq of the TCU_SENSOR packet this answers.
+    active : int
+        1: apply, 0: the TCU asks for the centre position.
+    echo_t_send_ns : int
+        T_send_ns of that TCU_SENSOR packet (ns).
+    angle : tuple of 2 float
+        Bolster angle commands, front and rear (rad).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.TILT_COMMAND
     echo_seq: int = 0
@@ -82,7 +178,17 @@ class TiltCommand:
 
 @dataclass(frozen=True)
 class MotionCommand:
-    """Motion host → motion base (and view): platform pose and lengths."""
+    """Motion host → motion base (and view): platform pose and lengths.
+
+    Attributes
+    ----------
+    pose : tuple of 6 float
+        Platform x, y, z, roll, pitch, yaw from neutral, cab axes (m, rad).
+    lengths : tuple of 6 float
+        Actuator lengths 1–6 (m).
+    request : int (MotionState)
+        MotionState the host asks for (PARKED, ENGAGED, RUNNING).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.MOTION_COMMAND
     pose: tuple[float, ...] = (0.0,) * 6  # m, rad
@@ -92,7 +198,21 @@ class MotionCommand:
 
 @dataclass(frozen=True)
 class MotionStatus:
-    """Motion base → all: state, envelope usage, flags."""
+    """Motion base → all: state, envelope usage, flags.
+
+    Attributes
+    ----------
+    state : int (MotionState)
+        MotionState.
+    flags : int
+        MotionFlag bits.
+    envelope : tuple of 6 float
+        |pose| / range per DOF x, y, z, roll, pitch, yaw (dimensionless).
+    actuator_usage : float
+        Largest stroke used / stroke available (dimensionless).
+    lengths : tuple of 6 float
+        Actuator lengths 1–6 (measured or modelled) (m).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.MOTION_STATUS
     state: int = 0  # MotionState
@@ -104,7 +224,23 @@ class MotionStatus:
 
 @dataclass(frozen=True)
 class OperatorCommand:
-    """GUI → dynamics, TCU: operator commands."""
+    """GUI → dynamics, TCU: operator commands.
+
+    Attributes
+    ----------
+    action : int (Action)
+        Action.
+    set : int
+        Set bits: which settings below apply.
+    speed_setpoint : float
+        Speed to follow (with Set.SPEED) (m/s).
+    tilt_enabled : int
+        1 tilt on, 0 off (with Set.TILT).
+    tcu_external : int
+        1 external TCU over UDP, 0 internal (with Set.TCU).
+    compensation : float
+        Compensation ratio 0–1 (with Set.COMPENSATION) (dimensionless).
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.OPERATOR_COMMAND
     action: int = 0  # Action
@@ -117,7 +253,34 @@ class OperatorCommand:
 
 @dataclass(frozen=True)
 class SubsystemStatus:
-    """Any subsystem → all: heartbeat, health."""
+    """Any subsystem → all: heartbeat, health.
+
+    Attributes
+    ----------
+    subsystem : int (Subsystem)
+        Subsystem.
+    state : int (RunState)
+        RunState.
+    uptime : float
+        Time since the process started (s).
+    steps : int
+        Fixed steps done.
+    overruns : int
+        Steps that started a whole period late or more.
+    events : int
+        Fallback events (e.g. TCU timeouts) so far.
+    step_max : float
+        Longest step compute time in the last second (s).
+    lateness_max : float
+        Largest step start lateness in the last second (s).
+    received : int
+        Packets accepted.
+    dropped : int
+        Packets rejected (malformed, version, unauthenticated, duplicate, out of order,
+        jump, refused by range).
+    lost : int
+        Packets missing by sequence number.
+    """
 
     TYPE: ClassVar[MsgType] = MsgType.SUBSYSTEM_STATUS
     subsystem: int = 1  # Subsystem

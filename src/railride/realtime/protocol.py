@@ -151,7 +151,23 @@ _SLOTS = {t: _slots(t) for t in LAYOUTS}
 
 
 class Header(NamedTuple):
-    """A datagram's header, checked (a tuple: decoded for every packet, cheap to build)."""
+    """A datagram's header, checked (a tuple: decoded for every packet, cheap to build).
+
+    Attributes
+    ----------
+    version : int
+        Protocol version.
+    type : MsgType
+        Message type of the payload.
+    seq : int
+        Per sender and message type, +1 per packet, wraps mod 2³².
+    session : int
+        Random, non-zero, drawn when the sender starts.
+    t_send_ns : int
+        Sender's monotonic clock at sending (ns).
+    sim_time : float
+        Simulation time the data belongs to (s).
+    """
 
     version: int
     type: MsgType

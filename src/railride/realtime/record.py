@@ -30,7 +30,13 @@ RECORD = struct.Struct("<Q4sHH")
 
 
 class Recorder:
-    """Writes every datagram an endpoint receives (use as its ``tap``)."""
+    """Writes every datagram an endpoint receives (use as its ``tap``).
+
+    Parameters
+    ----------
+    path : Path
+        The capture file, created (or emptied) and opened for writing.
+    """
 
     def __init__(self, path: Path):
         self.file = open(path, "wb")

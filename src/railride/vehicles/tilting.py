@@ -52,83 +52,191 @@ BOGIE_LABELS = ("front bogie", "rear bogie")
 
 
 class CarBody(Strict):
-    mass: float = Positive  # kg
-    roll_inertia: float = Positive  # kg·m²
-    yaw_inertia: float = Positive  # kg·m²
+    """The ``[car_body]`` section.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg).
+    roll_inertia, yaw_inertia : float
+        Moments of inertia about its CG (kg·m²).
+    """
+
+    mass: float = Positive
+    roll_inertia: float = Positive
+    yaw_inertia: float = Positive
 
 
 class Bogie(Strict):
-    mass: float = Positive  # kg
-    roll_inertia: float = Positive  # kg·m²
-    yaw_inertia: float = Positive  # kg·m²
+    """The ``[bogie]`` section: one bogie frame.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg).
+    roll_inertia, yaw_inertia : float
+        Moments of inertia about its CG (kg·m²).
+    """
+
+    mass: float = Positive
+    roll_inertia: float = Positive
+    yaw_inertia: float = Positive
 
 
 class Geometry(Strict):
-    bogie_half_spacing: float = Positive  # l_b, m
-    wheelbase_half: float = Positive  # l_w, m
-    primary_half_spacing: float = Positive  # d1, m (lateral)
-    secondary_half_spacing: float = Positive  # d2, m (lateral)
-    yaw_damper_half_spacing: float = Positive  # m (lateral)
-    car_cg_above_secondary: float = NonNegative  # h1, m
-    secondary_above_bogie_cg: float = NonNegative  # h2, m
-    primary_above_bogie_cg: float  # h3, m (negative: below)
-    bogie_cg_height: float = Positive  # h_b above rail, m
-    tilt_centre_height: float = Positive  # h_tc above rail, m
-    car_length: float = Positive  # m, for train lengths (precedence)
+    """The ``[geometry]`` section (m; lateral spacings from the centreline).
+
+    Attributes
+    ----------
+    bogie_half_spacing : float
+        l_b, bogie centre from the car centre.
+    wheelbase_half : float
+        l_w, wheelset from the bogie centre.
+    primary_half_spacing, secondary_half_spacing, yaw_damper_half_spacing : float
+        d1, d2 and the yaw dampers' lateral half-spacing.
+    car_cg_above_secondary : float
+        h1, car body CG above the secondary.
+    secondary_above_bogie_cg : float
+        h2, secondary above the bogie CG.
+    primary_above_bogie_cg : float
+        h3, primary above the bogie CG (negative: below).
+    bogie_cg_height : float
+        h_b, bogie CG above rail.
+    tilt_centre_height : float
+        h_tc, tilt centre above rail.
+    car_length : float
+        Car length, for train lengths (precedence).
+    """
+
+    bogie_half_spacing: float = Positive
+    wheelbase_half: float = Positive
+    primary_half_spacing: float = Positive
+    secondary_half_spacing: float = Positive
+    yaw_damper_half_spacing: float = Positive
+    car_cg_above_secondary: float = NonNegative
+    secondary_above_bogie_cg: float = NonNegative
+    primary_above_bogie_cg: float
+    bogie_cg_height: float = Positive
+    tilt_centre_height: float = Positive
+    car_length: float = Positive
 
 
 class Primary(Strict):
-    """Per axle box (one each side of each wheelset)."""
+    """Per axle box (one each side of each wheelset).
 
-    longitudinal_stiffness: float = Positive  # N/m
-    lateral_stiffness: float = Positive  # N/m
-    vertical_stiffness: float = Positive  # N/m
-    longitudinal_damping: float = NonNegative  # N·s/m
-    lateral_damping: float = NonNegative  # N·s/m
-    vertical_damping: float = NonNegative  # N·s/m
+    Attributes
+    ----------
+    longitudinal_stiffness, lateral_stiffness, vertical_stiffness : float
+        Stiffnesses (N/m).
+    longitudinal_damping, lateral_damping, vertical_damping : float
+        Dampings (N·s/m).
+    """
+
+    longitudinal_stiffness: float = Positive
+    lateral_stiffness: float = Positive
+    vertical_stiffness: float = Positive
+    longitudinal_damping: float = NonNegative
+    lateral_damping: float = NonNegative
+    vertical_damping: float = NonNegative
 
 
 class Secondary(Strict):
-    """Per air spring (one each side of each bogie), dampers per damper, bar per bogie."""
+    """Per air spring (one each side of each bogie), dampers per damper, bar per bogie.
 
-    vertical_stiffness: float = Positive  # N/m
-    lateral_stiffness: float = Positive  # N/m
-    longitudinal_stiffness: float = Positive  # N/m
-    vertical_damping: float = NonNegative  # N·s/m
-    lateral_damping: float = NonNegative  # N·s/m
-    yaw_damping: float = NonNegative  # N·s/m, longitudinal damper each side
-    anti_roll_stiffness: float = NonNegative  # N·m/rad per bogie
+    Attributes
+    ----------
+    vertical_stiffness, lateral_stiffness, longitudinal_stiffness : float
+        Air spring stiffnesses (N/m).
+    vertical_damping, lateral_damping : float
+        Dampings (N·s/m).
+    yaw_damping : float
+        Longitudinal yaw damper each side (N·s/m).
+    anti_roll_stiffness : float
+        Anti-roll bar per bogie (N·m/rad).
+    """
+
+    vertical_stiffness: float = Positive
+    lateral_stiffness: float = Positive
+    longitudinal_stiffness: float = Positive
+    vertical_damping: float = NonNegative
+    lateral_damping: float = NonNegative
+    yaw_damping: float = NonNegative
+    anti_roll_stiffness: float = NonNegative
 
 
 class Tilt(Strict):
-    """The tilt actuator per bogie: a position servo rolling the bolster."""
+    """The tilt actuator per bogie: a position servo rolling the bolster.
+
+    Attributes
+    ----------
+    fitted : bool
+        Whether the car tilts (False: the secondary stands on the bogie frame).
+    bandwidth_hz : float, default 3.0
+        Servo natural frequency (Hz).
+    damping_ratio : float, default 0.7
+        Servo damping ratio (dimensionless).
+    max_angle_deg : float, default 8.0
+        Tilt angle limit (degrees).
+    max_rate_deg_s : float, default 5.0
+        Tilt rate limit (degrees/s).
+    max_torque : float, default 2.0e5
+        Actuator torque limit per bogie (N·m).
+    """
 
     fitted: bool
-    bandwidth_hz: float = Field(default=3.0, gt=0)  # servo natural frequency, Hz
+    bandwidth_hz: float = Field(default=3.0, gt=0)
     damping_ratio: float = Field(default=0.7, gt=0)
     max_angle_deg: float = Field(default=8.0, gt=0)
     max_rate_deg_s: float = Field(default=5.0, gt=0)
-    max_torque: float = Field(default=2.0e5, gt=0)  # N·m per bogie
+    max_torque: float = Field(default=2.0e5, gt=0)
 
 
 class TiltingVehicle(Strict):
+    """The parameters of a "tilting-lateral" vehicle file (docs/files.md).
+
+    Attributes
+    ----------
+    car_body : CarBody
+    bogie : Bogie
+    geometry : Geometry
+    primary : Primary
+    secondary : Secondary
+    tilt : Tilt
+    wheelset : Mass or None
+        Wheelset mass and inertias; needed on wheel–rail contact only.
+    contact : Contact or None
+        Profiles, gauge, friction; wheel–rail contact only.
+    """
+
     car_body: CarBody
     bogie: Bogie
     geometry: Geometry
     primary: Primary
     secondary: Secondary
     tilt: Tilt
-    wheelset: Mass | None = None  # needed on wheel–rail contact only
-    contact: Contact | None = None  # profiles, gauge, friction: wheel–rail contact only
+    wheelset: Mass | None = None
+    contact: Contact | None = None
 
     def axle_load(self) -> float:
-        """Static vertical load of one wheelset on the rails (N); needs ``wheelset``."""
+        """Static vertical load of one wheelset on the rails; needs ``wheelset``.
+
+        Returns
+        -------
+        float
+            (m_c + 2 m_b + 4 m_w)·g/4 (N).
+        """
         assert self.wheelset is not None
         total = self.car_body.mass + 2 * self.bogie.mass + 4 * self.wheelset.mass
         return total * GRAVITY / 4.0
 
     def car_cg_height(self) -> float:
-        """Car body CG above rail (m): h_b + h2 + h1."""
+        """Car body CG above rail.
+
+        Returns
+        -------
+        float
+            h_b + h2 + h1 (m).
+        """
         g = self.geometry
         return g.bogie_cg_height + g.secondary_above_bogie_cg + g.car_cg_above_secondary
 
