@@ -62,7 +62,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.viewer",
     "railride.gui.web",
     "railride.realtime.link",
-    "railride.realtime.relay",
     "railride.realtime.sim_node",
     "railride.scenario.curving",
     "railride.scenario.curving_report",

@@ -34,7 +34,28 @@ FlowKey = tuple[int, ...]  # (message type, session) of a protocol datagram, () 
 
 @dataclass(frozen=True)
 class Impairment:
-    """What the relay does to each datagram: times in s, probabilities 0…1."""
+    """What the relay does to each datagram: times in s, probabilities 0…1.
+
+    Attributes
+    ----------
+    delay : float, default 0.0
+        Delay of each datagram (s).
+    jitter : float, default 0.0
+        Half-width of the uniform spread about ``delay`` (s); the delay never goes below 0.
+    loss : float, default 0.0
+        Probability that a datagram is dropped.
+    duplicate : float, default 0.0
+        Probability that it is sent twice.
+    reorder : float, default 0.0
+        Probability that it is held back ``hold`` more, so later ones overtake it.
+    hold : float, default 0.01
+        How long a reordered datagram is held back (s).
+
+    Raises
+    ------
+    ValueError
+        A probability outside 0…1 or a time below 0.
+    """
 
     delay: float = 0.0
     jitter: float = 0.0
@@ -85,7 +106,17 @@ def fate(imp: Impairment, rng: random.Random) -> tuple[float, bool, int] | None:
 
 @dataclass
 class FlowView:
-    """One flow as its receiver counts it, from the arrival indices of what was sent."""
+    """One flow as its receiver counts it, from the arrival indices of what was sent.
+
+    Attributes
+    ----------
+    first : int or None
+        Arrival index of the first datagram sent on; None before.
+    newest : int
+        Arrival index of the newest sent on (-1 before).
+    in_order, duplicate, out_of_order : int
+        Datagrams the receiver takes in order, as duplicates, out of order.
+    """
 
     first: int | None = None
     newest: int = -1
@@ -94,7 +125,13 @@ class FlowView:
     out_of_order: int = 0
 
     def sent(self, index: int) -> None:
-        """Count the datagram of arrival ``index`` as sent on to the receiver."""
+        """Count a datagram as sent on to the receiver.
+
+        Parameters
+        ----------
+        index : int
+            Its arrival index in the flow (0, 1, … in the order it reached the relay).
+        """
         if self.first is None:
             self.first = self.newest = index
             self.in_order = 1
@@ -114,21 +151,48 @@ class FlowView:
 @dataclass
 class RouteCounters:
     """What the relay did on one route: datagrams received, sent, dropped, delayed, held,
-    duplicated, cut, send errors, and per flow what the receiver will count."""
+    duplicated, cut, send errors, and per flow what the receiver will count.
+
+    Attributes
+    ----------
+    received, sent, dropped : int
+        Datagrams that arrived, were sent on, were dropped (``loss``).
+    delayed : int
+        Sent later than they arrived (delay, jitter or hold > 0).
+    held : int
+        Held back by ``reorder``.
+    duplicated : int
+        Sent twice.
+    cut : int
+        Dropped while the link was cut.
+    send_errors : int
+        Sends the socket refused.
+    flows : dict of FlowKey to FlowView
+        Per flow, what its receiver will count.
+    arrivals : dict of FlowKey to int
+        Datagrams arrived per flow.
+    """
 
     received: int = 0
     sent: int = 0
     dropped: int = 0
-    delayed: int = 0  # sent later than they arrived (delay, jitter or hold > 0)
-    held: int = 0  # held back by ``reorder``
+    delayed: int = 0
+    held: int = 0
     duplicated: int = 0
     cut: int = 0
     send_errors: int = 0
     flows: dict[FlowKey, FlowView] = field(default_factory=dict)
-    arrivals: dict[FlowKey, int] = field(default_factory=dict)  # datagrams arrived per flow
+    arrivals: dict[FlowKey, int] = field(default_factory=dict)
 
     def summary(self) -> dict[str, int | dict[str, int]]:
-        """The counts, and what the receivers will count over all flows."""
+        """The counts, and what the receivers will count over all flows.
+
+        Returns
+        -------
+        dict
+            The counts by attribute name, and "as_received": {"lost", "out_of_order",
+            "duplicate"} summed over the flows.
+        """
         views = self.flows.values()
         return {
             "received": self.received,
@@ -167,7 +231,17 @@ def flow_key(data: bytes) -> FlowKey:
 
 class Relay:
     """Routes (listen, target) of (host, port) under one `Impairment` and seed; `step`
-    moves what has arrived and what is due; ``cut`` drops all arrivals while True."""
+    moves what has arrived and what is due; ``cut`` drops all arrivals while True.
+
+    Parameters
+    ----------
+    routes : iterable of ((str, int), (str, int))
+        (listen, target) address pairs; each listen address is bound (port 0: any free).
+    impairment : Impairment
+        What is done to every datagram, on every route.
+    seed : int, default 0
+        Seed of the random generator (the same seed repeats a run's decisions).
+    """
 
     def __init__(
         self,
@@ -262,7 +336,14 @@ class Relay:
             self._send(route, key, index, data)
 
     def summary(self) -> dict[str, list[dict[str, object]]]:
-        """Per route: its addresses and counts."""
+        """Per route: its addresses and counts.
+
+        Returns
+        -------
+        dict
+            "routes": per route {"listen", "target"} ("host:port") and
+            `RouteCounters.summary`.
+        """
         return {
             "routes": [
                 {
