@@ -65,7 +65,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.realtime.sim_node",
     "railride.scenario.curving",
     "railride.scenario.curving_report",
-    "railride.scenario.schema",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change

@@ -14,10 +14,24 @@ from pydantic import Field, field_validator, model_validator
 
 from railride.errors import InputError
 from railride.files import Strict, read_toml, validate
+from railride.scenario.schema_control import ControlSpec
 
 
 class CosineBumpInput(Strict):
-    """(1 − cos) bump of height H (m; negative for a dip) and length L (m) at ``start`` (m)."""
+    """(1 − cos) bump of height H (m; negative for a dip) and length L (m) at ``start`` (m).
+
+    Attributes
+    ----------
+    type : "cosine_bump"
+    height : float
+        H (m), non-zero; negative for a dip.
+    length : float
+        L (m), > 0.
+    start : float, default 0.0
+        Where it starts (m along the track).
+    rails : {"both", "left", "right"}, default "both"
+        The rails it is on.
+    """
 
     type: Literal["cosine_bump"]
     height: float
@@ -34,7 +48,22 @@ class CosineBumpInput(Strict):
 
 
 class DipInput(Strict):
-    """Smooth dip: half-cosine ramps of ``ramp`` m, flat bottom ``flat`` m, ``depth`` m (> 0 down)."""
+    """Smooth dip: half-cosine ramps of ``ramp`` m, flat bottom ``flat`` m, ``depth`` m (> 0 down).
+
+    Attributes
+    ----------
+    type : "dip"
+    depth : float
+        Depth (m, > 0 down).
+    ramp : float
+        Length of each half-cosine ramp (m).
+    flat : float, default 0.0
+        Length of the flat bottom (m).
+    start : float, default 0.0
+        Where it starts (m along the track).
+    rails : {"both", "left", "right"}, default "both"
+        The rails it is on.
+    """
 
     type: Literal["dip"]
     depth: float
@@ -45,7 +74,20 @@ class DipInput(Strict):
 
 
 class JointInput(Strict):
-    """Dipped rail joint at ``position`` m: rail ends droop ``depth`` m over ``half_length`` m."""
+    """Dipped rail joint at ``position`` m: rail ends droop ``depth`` m over ``half_length`` m.
+
+    Attributes
+    ----------
+    type : "joint"
+    position : float
+        The joint (m along the track).
+    depth : float
+        Droop of the rail ends (m).
+    half_length : float
+        Length of the droop each side of the joint (m).
+    rails : {"both", "left", "right"}, default "both"
+        The rails it is on.
+    """
 
     type: Literal["joint"]
     position: float = Field(ge=0)
@@ -55,7 +97,22 @@ class JointInput(Strict):
 
 
 class RandomInput(Strict):
-    """Random irregularities synthesised from a standard spectrum (docs/track.md)."""
+    """Random irregularities synthesised from a standard spectrum (docs/track.md).
+
+    Attributes
+    ----------
+    type : "random"
+    family : {"fra", "german"}
+        The spectrum family.
+    level : int or {"low", "high"}
+        FRA class 1–6, or German "low"/"high".
+    wavelength_min, wavelength_max : float or None
+        The band (m); None: the spectrum's validity band.
+    seed : int, default 0
+        The random phases' seed.
+    components : list of str
+        Of "vertical", "cross_level", "alignment", "gauge".
+    """
 
     type: Literal["random"]
     family: Literal["fra", "german"]
@@ -70,7 +127,14 @@ class RandomInput(Strict):
 
 
 class MeasuredInput(Strict):
-    """Measured irregularities from a CSV file (path relative to the scenario; docs/track.md)."""
+    """Measured irregularities from a CSV file (path relative to the scenario; docs/track.md).
+
+    Attributes
+    ----------
+    type : "measured"
+    file : str
+        The CSV file.
+    """
 
     type: Literal["measured"]
     file: str
@@ -83,7 +147,24 @@ Irregularity = Annotated[
 
 
 class OutputSpec(Strict):
-    """Output channels: a point on a body (``body``, ``at``, ``direction``) or an element."""
+    """Output channels: a point on a body (``body``, ``at``, ``direction``) or an element.
+
+    Attributes
+    ----------
+    name : str
+        The channel's name.
+    body : str
+        A body of the vehicle (or ``element``, not both).
+    at : list of float
+        The point on the body, [x, y] or [x, y, z] (m on the vehicle).
+    direction : {"x", "y", "z"}, default "z"
+        The direction measured.
+    element : str
+        An element of the vehicle, for its deflection.
+    quantities : list of str
+        Of "displacement", "velocity", "acceleration" (a body point) or ["deflection"]
+        (an element).
+    """
 
     name: str = Field(min_length=1)
     body: str = ""
@@ -108,7 +189,15 @@ class OutputSpec(Strict):
 
 
 class ComfortSpec(Strict):
-    """Sperling settings: band (Hz) of the seed-001 per-line form and of the integral form."""
+    """Sperling settings: band (Hz) of the seed-001 per-line form and of the integral form.
+
+    Attributes
+    ----------
+    lines_band : tuple of 2 float, default (0.0, 25.0)
+        Band of the per-line form (Hz).
+    integral_band : tuple of 2 float, default (0.5, 30.0)
+        Band of the integral form (Hz).
+    """
 
     lines_band: tuple[float, float] = (0.0, 25.0)
     integral_band: tuple[float, float] = (0.5, 30.0)
@@ -122,7 +211,17 @@ class ComfortSpec(Strict):
 
 
 class Reference(Strict):
-    """Published values to print beside the results: Wz per speed (m/s) for one channel."""
+    """Published values to print beside the results: Wz per speed (m/s) for one channel.
+
+    Attributes
+    ----------
+    source : str
+        Where the values are published.
+    channel : str
+        The output channel they are for.
+    wz : dict of str to float
+        Wz per speed (keys: m/s).
+    """
 
     source: str
     channel: str
@@ -139,128 +238,6 @@ class Reference(Strict):
         return value
 
 
-class ActuatorSpec(Strict):
-    """The actuators (all alike): force limit (N), bandwidth (Hz), stroke limit (± m)."""
-
-    use: list[str] = []  # names of the vehicle's actuators to drive; empty: all of them
-    replaces_damper: bool = False  # the actuator takes the place of the damper beside it
-    force_limit: float = Field(gt=0)
-    bandwidth_hz: float = Field(gt=0)
-    stroke_limit: float = Field(gt=0)
-
-
-SensorKind = Literal[
-    "car_body_displacement", "car_body_velocity", "car_body_acceleration", "stroke", "stroke_rate"
-]
-
-
-# reconstructed: an accelerometer's anti-alias filter (≈ 1–2 ms group delay), one cycle of a
-# 1 kHz controller and the fieldbus + power stage to the actuator (≈ 2 ms); no source gives it
-SENSOR_DELAY = 0.005  # s
-
-
-class SensorSpec(Strict):
-    """Noise on the measured signals: standard deviation (SI) per kind; generator seed;
-    the sensor + computation delay (s) from measurement to the actuator's force command."""
-
-    noise: dict[SensorKind, Annotated[float, Field(ge=0)]] = {}
-    seed: int = 0
-    delay: float = Field(default=SENSOR_DELAY, gt=0)
-
-
-class PIDSpec(Strict):
-    """PID per actuator on one measured signal above it: gains given or Ziegler–Nichols."""
-
-    type: Literal["pid"]
-    name: str = Field(default="pid", min_length=1)
-    measure: SensorKind = "car_body_displacement"
-    tuning: Literal["given", "step_response", "ultimate_gain"] = "step_response"
-    rule: Literal["p", "pi", "pid"] = "pid"
-    kp: float | None = Field(default=None, ge=0)  # N per measured unit
-    ki: float | None = Field(default=None, ge=0)
-    kd: float | None = Field(default=None, ge=0)
-    step_force: float = Field(default=1000.0, gt=0)  # N, the open-loop tuning step
-    step_on: Literal["own", "all"] = "own"  # the loop's own actuator, or all at once
-    step_duration: float = Field(default=5.0, gt=0)  # s
-    derivative_filter_hz: float = Field(default=20.0, gt=0)
-    tracking_time: float | None = Field(default=None, ge=0)  # s; 0: no anti-windup
-
-    @model_validator(mode="after")
-    def _gains(self):
-        given = [k for k in ("kp", "ki", "kd") if getattr(self, k) is not None]
-        if self.tuning == "given" and len(given) != 3:
-            raise ValueError("tuning = 'given' needs kp, ki and kd")
-        if self.tuning != "given" and given:
-            raise ValueError(
-                f"kp, ki, kd are tuned by {self.tuning}; give them only with tuning = 'given'"
-            )
-        return self
-
-
-class SkyhookSpec(Strict):
-    """Skyhook damping c_sky (N·s/m) on the absolute car body velocity above each actuator."""
-
-    type: Literal["skyhook"]
-    name: str = Field(default="skyhook", min_length=1)
-    c_sky: float = Field(gt=0)
-    passive_limit: bool = False
-    max_damping: float | None = Field(default=None, gt=0)  # N·s/m, with passive_limit
-
-
-Weight = Annotated[float, Field(ge=0)] | list[Annotated[float, Field(ge=0)]]
-
-
-class LQRWeights(Strict):
-    """Cost weights, one number for all actuators or one per actuator: car body
-    acceleration above each (s⁴/m²), stroke (1/m²), commanded force (1/N², > 0)."""
-
-    acceleration: Weight
-    stroke: Weight = 0.0
-    force: Annotated[float, Field(gt=0)] | list[Annotated[float, Field(gt=0)]]
-
-
-class LQRSpec(Strict):
-    type: Literal["lqr"]
-    name: str = Field(default="lqr", min_length=1)
-    weights: LQRWeights
-
-
-ControllerSpec = Annotated[PIDSpec | SkyhookSpec | LQRSpec, Field(discriminator="type")]
-
-
-class ActiveReference(Strict):
-    """Published active results per speed (m/s): Wz and its improvement (%) over passive,
-    and the reductions (%) of the car body's peak displacement and acceleration."""
-
-    source: str
-    wz: dict[str, float] = {}
-    improvement_percent: dict[str, float] = {}
-    displacement_peak_reduction_percent: dict[str, float] = {}
-    acceleration_peak_reduction_percent: dict[str, float] = {}
-
-
-class ControlSpec(Strict):
-    """Active suspension study: passive and each controller at every speed."""
-
-    actuators: ActuatorSpec
-    sensors: SensorSpec = SensorSpec()
-    controllers: list[ControllerSpec] = Field(min_length=1)
-    acceleration_channel: str = "car_body_centre_acceleration"
-    displacement_channel: str = "car_body_centre_displacement"
-    reference: ActiveReference | None = None
-
-    @model_validator(mode="after")
-    def _names(self):
-        names = [c.name for c in self.controllers]
-        twice = next((n for n in names if names.count(n) > 1), None)
-        if twice or "passive" in names:
-            raise ValueError(
-                f"controller names must be unique and not 'passive' "
-                f"(got {twice or 'passive'!r} twice or reserved)"
-            )
-        return self
-
-
 # Above the rail speed record (574.8 km/h, TGV V150, 2007): not a run of a railway vehicle.
 MAX_SPEED_KMH = 600.0
 Speed = Annotated[float, Field(gt=0, le=MAX_SPEED_KMH / 3.6)]  # m/s
@@ -268,6 +245,39 @@ SpeedKmh = Annotated[float, Field(gt=0, le=MAX_SPEED_KMH)]
 
 
 class Scenario(Strict):
+    """A scenario file (docs/files.md): a vehicle over track inputs at speeds.
+
+    Attributes
+    ----------
+    name : str
+        The run's name.
+    title : str
+        A title for the report.
+    vehicle : str
+        Vehicle, shipped name or path.
+    speeds : list of float or None
+        Constant speeds (m/s).
+    speeds_kmh : list of float or None
+        Constant speeds (km/h).
+    speed_profile_kmh : list of (float, float) or None
+        [distance from the start (km), speed (km/h)] pairs; exactly one of the three speed
+        keys is given.
+    duration : float
+        Simulated time per case (s).
+    time_step : float
+        Time step (s).
+    irregularities : list of CosineBumpInput, DipInput, JointInput, RandomInput or MeasuredInput
+        The track inputs, summed.
+    outputs : list of OutputSpec
+        The output channels.
+    comfort : ComfortSpec
+        Sperling's bands.
+    reference : Reference or None
+        Published values to print beside the results.
+    control : ControlSpec or None
+        An active suspension study.
+    """
+
     name: str = Field(min_length=1)
     title: str = ""
     vehicle: str
@@ -307,14 +317,46 @@ class Scenario(Strict):
 
 
 def load_scenario(path: Path) -> Scenario:
-    """Read and validate a scenario file; errors name the file and key."""
+    """Read and validate a scenario file; errors name the file and key.
+
+    Parameters
+    ----------
+    path : Path
+        The scenario file (TOML).
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    InputError
+        Unreadable TOML or a field that does not validate.
+    """
     data = read_toml(path)
     return validate(Scenario, data, str(path))
 
 
 def vehicle_for(name: str, source: str):
     """The vehicle ``name`` of the scenario file ``source``; an unknown one names the
-    scenario file and its ``vehicle`` key."""
+    scenario file and its ``vehicle`` key.
+
+    Parameters
+    ----------
+    name : str
+        A shipped vehicle's name or a file, relative to the scenario's folder.
+    source : str
+        The scenario file.
+
+    Returns
+    -------
+    railride.vehicles.Vehicle
+
+    Raises
+    ------
+    InputError
+        No such vehicle (key ``vehicle``), or a vehicle file that does not load.
+    """
     from railride.vehicles import load, resolve
 
     folder = Path(source).parent
@@ -326,35 +368,90 @@ def vehicle_for(name: str, source: str):
 
 
 def require(condition: bool, message: str, source: str, key: str) -> None:
+    """Raise an InputError naming ``source`` and ``key`` unless ``condition`` holds.
+
+    Parameters
+    ----------
+    condition : bool
+        What must hold.
+    message : str
+        What is wrong and what was expected.
+    source : str
+        The file.
+    key : str
+        The key in it.
+
+    Raises
+    ------
+    InputError
+        ``condition`` is false.
+    """
     if not condition:
         raise InputError(message, source=source, key=key)
 
 
 class AlignmentInput(Strict):
     """Random lateral alignment of the rails from a standard spectrum (docs/track.md): the
-    one irregularity the full vehicle's lateral model takes."""
+    one irregularity the full vehicle's lateral model takes.
+
+    Attributes
+    ----------
+    family : {"fra", "german"}
+        The spectrum family.
+    level : int or {"low", "high"}
+        FRA class 1–6, or German "low"/"high".
+    wavelength_min, wavelength_max : float or None
+        The band (m); None: the spectrum's validity band.
+    seed : int, default 0
+        The random phases' seed.
+    """
 
     family: Literal["fra", "german"]
     level: int | Literal["low", "high"]
-    wavelength_min: float | None = Field(default=None, gt=0)  # m
-    wavelength_max: float | None = Field(default=None, gt=0)  # m
+    wavelength_min: float | None = Field(default=None, gt=0)
+    wavelength_max: float | None = Field(default=None, gt=0)
     seed: int = 0
 
 
 class MultibodyScenario(Strict):
     """``kind = "multibody"``: a full vehicle on wheel–rail contact (``railride.multibody``)
-    at one constant speed on straight track with a random alignment; docs/multibody.md."""
+    at one constant speed on straight track with a random alignment; docs/multibody.md.
+
+    Attributes
+    ----------
+    kind : "multibody"
+    name : str
+        The run's name.
+    title : str
+        A title for the report.
+    vehicle : str
+        A shipped full vehicle (manchester-v1, ttx) or a file beside the scenario.
+    speed_kmh : float
+        Speed (km/h).
+    duration : float
+        Simulated time (s).
+    time_step : float, default 1e-3
+        The RK4 step (s).
+    settle : float, default 2.0
+        Time at the start left out of the evaluation (s), shorter than ``duration``.
+    floor_height : float, default 1.1
+        Height of the floor points above rail (m).
+    irregularity : AlignmentInput or None
+        The random alignment; None: perfect straight track.
+    comfort : ComfortSpec
+        Sperling's bands.
+    """
 
     kind: Literal["multibody"]
     name: str = Field(min_length=1)
     title: str = ""
-    vehicle: str  # a shipped full vehicle (manchester-v1, ttx) or a file beside the scenario
+    vehicle: str
     speed_kmh: SpeedKmh
-    duration: float = Field(gt=0)  # s
-    time_step: float = Field(default=1e-3, gt=0)  # s, the RK4 step
-    settle: float = Field(default=2.0, ge=0)  # s at the start left out of the evaluation
-    floor_height: float = Field(default=1.1, gt=0)  # m above rail, the floor points
-    irregularity: AlignmentInput | None = None  # none: perfect straight track
+    duration: float = Field(gt=0)
+    time_step: float = Field(default=1e-3, gt=0)
+    settle: float = Field(default=2.0, ge=0)
+    floor_height: float = Field(default=1.1, gt=0)
+    irregularity: AlignmentInput | None = None
     comfort: ComfortSpec = ComfortSpec()
 
     @model_validator(mode="after")
