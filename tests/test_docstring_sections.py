@@ -64,7 +64,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.realtime.link",
     "railride.realtime.sim_node",
     "railride.scenario.curving",
-    "railride.scenario.curving_report",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change

@@ -16,7 +16,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from rich.table import Table
 from scipy.signal import butter, sosfiltfilt
 
 from railride.analysis.plots import loop as loop_plot
@@ -25,6 +24,7 @@ from railride.comfort.sperling import wz_lines_weighted
 from railride.files import staged_folder, write_json
 from railride.model.assembly import GRAVITY
 from railride.scenario import curving_safety
+from railride.scenario.curving_tables import tables as tables  # the terminal's tables
 
 TABLE_6 = {"non-tilting (formula)": 1.96, "tilting": 0.93, "non-tilting (simulated)": 2.0}
 MARGIN = 50.0  # m before BTC and after ETC, for the per-curve peaks [R: this package's]
@@ -33,7 +33,24 @@ STRAIGHT_MIN_S = 10.0  # s of straight track needed for the Sperling value
 
 
 def curve_rows(result, run) -> list[dict]:
-    """One dict per curve inside the run."""
+    """One dict per curve inside the run.
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+    run : Run
+        One strategy's run of it (``result.runs``).
+
+    Returns
+    -------
+    list of dict
+        Per curve with a circular part inside the run: its number, radius (m), cant (mm),
+        direction; track-plane and floor lateral acceleration, steady and peak (m/s²);
+        largest tilt angle (°) and car body roll rate (°/s); P_CT of the entry and exit
+        transitions and the larger (%) with its jerk (m/s³); on contact, the follow
+        model's steady floor value and the safety quantities (`curving_safety`).
+    """
     fs = 1.0 / result.scenario.dt
     s, o = result.s_car, run.outputs
     floor = o["floor_ay"]
@@ -78,7 +95,24 @@ def curve_rows(result, run) -> list[dict]:
 
 
 def assessment(result, run) -> dict:
-    """Deviation from the ideal tilt over all curves of the run."""
+    """Deviation from the ideal tilt over all curves of the run.
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+    run : Run
+        One strategy's run of it (``result.runs``).
+
+    Returns
+    -------
+    dict
+        "strategy"; of the floor low-passed at ASSESSMENT_FILTER_HZ, inside the curves:
+        "rms_deviation_percent_g" (rms from the ideal, % of g), "peak_jerk_percent_g_s"
+        (its peak jerk, % of g per s), "latency_s" (s, the lag that best aligns it with
+        the ideal); "roll_velocity_deviation_deg_s" (°/s, rms of the body roll rate from
+        the ideal's); "limits_hit_steps" (the tilt limits' hits).
+    """
     fs = 1.0 / result.scenario.dt
     s, o, c = result.s_car, run.outputs, result.compensation
     inside = np.zeros(s.size, bool)
@@ -112,7 +146,21 @@ def assessment(result, run) -> dict:
 
 
 def sperling(result, run) -> dict | None:
-    """Lateral Wz of the floor on the longest stretch where the whole car is on straight track."""
+    """Lateral Wz of the floor on the longest stretch where the whole car is on straight track.
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+    run : Run
+        One strategy's run of it (``result.runs``).
+
+    Returns
+    -------
+    dict or None
+        "wz", "from_km", "to_km" (km), "method"; None without STRAIGHT_MIN_S (s) of
+        straight track.
+    """
     line, s = result.line, result.s_car
     half = max(abs(b.cg[0]) for b in result.model.description.bodies) + 2.0  # m, bogies + wheelbase
     straight = (
@@ -139,7 +187,20 @@ def sperling(result, run) -> dict | None:
 
 
 def table6(rows: list[dict]) -> dict | None:
-    """The R = 400 m / 90 mm curve against Table 6."""
+    """The R = 400 m / 90 mm curve against Table 6.
+
+    Parameters
+    ----------
+    rows : list of dict
+        `curve_rows` of a run.
+
+    Returns
+    -------
+    dict or None
+        The curve's number, track-plane and steady floor acceleration (m/s², unsigned;
+        on contact the follow model's too) and TABLE_6's values; None if the line has no
+        such curve.
+    """
     match = [r for r in rows if r["radius_m"] == 400 and abs(r["cant_mm"] - 90) < 1]
     if not match:
         return None
@@ -156,6 +217,20 @@ def table6(rows: list[dict]) -> dict | None:
 
 
 def summary(result) -> dict:
+    """summary.json: the run's settings and, per strategy, its results.
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+
+    Returns
+    -------
+    dict
+        Scenario, file, vehicle, line, speed (km/h), tilting, contact, compensation, the
+        suspension roll coefficient; "runs": per strategy its `curve_rows`, `table6`,
+        `assessment`, `sperling` and tilt loop margins; "unverified": what is flagged.
+    """
     runs = []
     for run in result.runs:
         rows = curve_rows(result, run)
@@ -203,146 +278,21 @@ UNITS = {
 }
 
 
-def tables(data: dict) -> list[Table]:
-    """Per strategy, the per-curve table; then Table 6 and the tilt assessment."""
-    title = (
-        f"{data['scenario']}: {data['vehicle']} at {data['speed_kmh']:.0f} km/h, "
-        f"suspension roll coefficient {data['suspension_roll_coefficient']:.3f}"
-    )
-    out = []
-    for run in data["runs"]:
-        grid = Table(title=f"{title} — {run['strategy']}")
-        for col in (
-            "curve",
-            "R (m)",
-            "cant (mm)",
-            "a track (m/s²)",
-            "floor steady",
-            "floor peak",
-            "tilt (°)",
-            "roll rate (°/s)",
-            "jerk (m/s³)",
-            "P_CT % [R]",
-        ):
-            grid.add_column(col, justify="right")
-        for r in run["curves"]:
-            grid.add_row(
-                str(r["curve"]),
-                f"{r['radius_m']:.0f}",
-                f"{r['cant_mm']:.0f}",
-                f"{r['track_plane_m_s2']:+.3f}",
-                f"{r['floor_steady_m_s2']:+.3f}",
-                f"{r['floor_peak_m_s2']:.3f}",
-                f"{r['tilt_deg']:.2f}",
-                f"{r['roll_rate_deg_s']:.2f}",
-                f"{r['jerk_m_s3']:.3f}",
-                f"{r['p_ct_percent']:.1f}",
-            )
-        out.append(grid)
-    compare = Table(
-        title="Seed 000 Table 6: R = 400 m, cant 90 mm, floor lateral acceleration (m/s²)"
-    )
-    for col in (
-        "run",
-        "track plane",
-        "floor steady",
-        "paper: non-tilting (formula)",
-        "paper: tilting",
-        "paper: non-tilting (simulated)",
-    ):
-        compare.add_column(col, justify="right")
-    for run in data["runs"]:
-        t6 = run["table_6"]
-        if t6:
-            paper = t6["table_6_m_s2"]
-            compare.add_row(
-                run["strategy"],
-                f"{t6['track_plane_m_s2']:.3f}",
-                f"{t6['floor_steady_m_s2']:.3f}",
-                f"{paper['non-tilting (formula)']:.2f}",
-                f"{paper['tilting']:.2f}",
-                f"{paper['non-tilting (simulated)']:.2f}",
-            )
-    out.append(compare)
-    assess = Table(title="Tilt assessment against the ideal tilt (C·a_q/g, no lag)")
-    for col in (
-        "run",
-        "rms deviation (%g)",
-        "peak jerk (%g/s)",
-        "roll-velocity dev. (°/s)",
-        "latency (s)",
-        "angle / rate limit (steps)",
-        "lateral Wz, straight",
-    ):
-        assess.add_column(col, justify="right")
-    for run in data["runs"]:
-        a, wz = run["assessment"], run["sperling_lateral"]
-        hits = a.get("limits_hit_steps", {})
-        assess.add_row(
-            run["strategy"],
-            f"{a['rms_deviation_percent_g']:.2f}",
-            f"{a['peak_jerk_percent_g_s']:.1f}",
-            f"{a['roll_velocity_deviation_deg_s']:.2f}",
-            f"{a['latency_s']:.2f}",
-            f"{hits.get('angle', 0)} / {hits.get('rate', 0)}",
-            "–" if wz is None else f"{wz['wz']:.2f}",
-        )
-    out.append(assess)
-    out.append(_margins_table(data["runs"]))
-    safety = curving_safety.table(data)
-    if safety is not None:
-        out.append(safety)
-    return out
-
-
-def _margins_table(runs) -> Table:
-    """Gain and phase margins of each tilt loop, linearised on straight track."""
-    grid = Table(
-        title="Tilt loop margins, linearised on straight track (railride.control.tilt_margins)"
-    )
-    for col in (
-        "run",
-        "gain margin (dB) at Hz",
-        "phase margin (°) at Hz",
-        "M_s at Hz",
-        "closed loop",
-        "note",
-    ):
-        grid.add_column(col, justify="left" if col in ("run", "note") else "right")
-    for run in runs:
-        m = run.get("loop_margins")
-        if not m:
-            continue
-        if not m["feedback"]:
-            grid.add_row(
-                run["strategy"], "–", "–", "–", "–", "open loop: no feedback from this car"
-            )
-            continue
-        gm = (
-            "none"
-            if m["gain_margin_dB"] is None
-            else f"{m['gain_margin_dB']:.1f} at {m['phase_crossover_hz']:.3g}"
-        )
-        pm = (
-            "none"
-            if m["phase_margin_deg"] is None
-            else f"{m['phase_margin_deg']:.0f} at {m['gain_crossover_hz']:.3g}"
-        )
-        ms = f"{m['sensitivity_peak']:.2f} at {m['sensitivity_peak_hz']:.3g}"
-        verdict = "stable" if m["stable"] else "(!) UNSTABLE"
-        grid.add_row(
-            run["strategy"],
-            gm,
-            pm,
-            ms,
-            verdict + f" (|μ| max {m['spectral_radius']:.6f})",
-            f"(!) {m['warning']}" if m["warning"] else "",
-        )
-    return grid
-
-
 def write(result, out: Path) -> dict:
-    """summary.json, timeseries.nc and PNG plots into ``out`` (replaced only on success)."""
+    """summary.json, timeseries.nc and PNG plots into ``out`` (replaced only on success).
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    dict
+        The `summary` written.
+    """
     import xarray as xr
 
     data = summary(result)
@@ -395,7 +345,15 @@ def write(result, out: Path) -> dict:
 def plot_lateral(result, path: Path) -> None:
     """lateral.png (seed 000, Fig. 12): the car body floor's lateral acceleration of every
     strategy against the same car with its tilt held at zero (non-tilting) and the track
-    plane's, along the line; below, the tilt angle (tilting cars only)."""
+    plane's, along the line; below, the tilt angle (tilting cars only).
+
+    Parameters
+    ----------
+    result : CurvingResult
+        The run (`railride.scenario.curving.run`).
+    path : Path
+        The PNG written.
+    """
     from railride.scenario.plots import envelope, plt, style
 
     km = result.line.km(result.s_car)
