@@ -44,7 +44,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.cli.stability_cmd",
     "railride.cli.study_cmd",
     "railride.cli.track_cmd",
-    "railride.contact.geometry",
     "railride.gui.access",
     "railride.gui.alarms",
     "railride.gui.clients",

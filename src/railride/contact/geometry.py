@@ -4,7 +4,8 @@ A wheelset at lateral displacement y (left, m) and yaw ψ is rolled by φ and li
 both wheels touch their rails with no penetration: the roll is the root of
 min gap(left) − min gap(right) = 0 (regula falsi, compiled). With yaw zero the contact points
 lie in the vertical plane through the axle; with yaw each wheel circle touches its (prismatic)
-rail ahead of or behind the axle, where its gap is stationary (see _gap_at).
+rail ahead of or behind the axle, where its gap is stationary; the compiled search is in
+`railride.contact.geometry_kernels`.
 
 Conventions: global Y to the left, Z up, roll positive lifting the left wheel. Each side's
 profiles are read in their own outward coordinate (see profiles.py). Contact angles are
@@ -19,33 +20,39 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from railride.contact.geometry_kernels import Geo, _gaps, _solve
 from railride.contact.profiles import Profile
-from railride.jit import njit
 
 TAPING_LINE_FROM_FLANGE_BACK = 0.070  # m, EN 13715 (S1002 and its family)
 GAUGE_DEPTH = 0.014  # m below the top of rail, EN 13848-1
-SECOND_POINT_GAP = 1e-4  # m: a second minimum this close counts as a contact point
-SECOND_POINT_APART = 2e-3  # m: ... if this far from the first along the wheel
 JUMP = 1e-3  # m: a contact point moving more than this between steps jumps
 FLANGE_ANGLE = np.radians(45.0)  # contact angle above which the contact is on the flange
-ROLL_BRACKET = 0.04  # rad: the roll is sought within ±this
-COARSE = 5  # grid points: the roll search scans every 5th (0.25 mm)
-
-Geo = tuple[float, float, np.ndarray, float, float, np.ndarray, float, float, float]
-"""What the kernels read of a `Track`: wheel s0, ds, height; rail s0, ds, height (m, on
-their grids); wheel offset, rail offset, taping-line radius (m)."""
 
 
 @dataclass(frozen=True)
 class Track:
-    """Wheel and rail profiles (one pair, used mirrored on both sides) and their placement."""
+    """Wheel and rail profiles (one pair, used mirrored on both sides) and their placement.
+
+    Attributes
+    ----------
+    wheel, rail : Profile
+        The profiles (`railride.contact.profiles`).
+    gauge : float, default 1.435
+        Between the gauge faces at GAUGE_DEPTH (m).
+    flange_back : float, default 1.360
+        Between the wheels' back faces (m).
+    r0 : float, default 0.460
+        Taping-line radius (m).
+    grid : float, default 5e-5
+        Profile resampling step (m).
+    """
 
     wheel: Profile
     rail: Profile
-    gauge: float = 1.435  # m, between gauge faces at GAUGE_DEPTH
-    flange_back: float = 1.360  # m, between the wheels' back faces
-    r0: float = 0.460  # m, taping-line radius
-    grid: float = 5e-5  # m, profile resampling step
+    gauge: float = 1.435
+    flange_back: float = 1.360
+    r0: float = 0.460
+    grid: float = 5e-5
 
     @property
     def wheel_offset(self) -> float:
@@ -73,25 +80,53 @@ class Track:
 
 @dataclass(frozen=True)
 class ContactTable:
-    """Contact geometry over a lateral grid; every array has one value per y (SI, radians)."""
+    """Contact geometry over a lateral grid; every array has one value per y (SI, radians).
+
+    Attributes
+    ----------
+    y : ndarray, shape (n,)
+        Lateral displacement of the wheelset (m, left).
+    roll : ndarray, shape (n,)
+        Its roll φ (rad, positive lifting the left wheel).
+    z : ndarray, shape (n,)
+        Wheelset centre lift relative to y = 0 (m).
+    centre_height : ndarray, shape (n,)
+        Wheelset centre above the rail profiles' origin (m).
+    r_left, r_right : ndarray, shape (n,)
+        Rolling radii (m).
+    angle_left, angle_right : ndarray, shape (n,)
+        Contact angles (rad, positive leaning towards the track centre).
+    s_wheel_left, s_wheel_right : ndarray, shape (n,)
+        Contact point on each wheel profile (m, outward).
+    s_rail_left, s_rail_right : ndarray, shape (n,)
+        Contact point on each rail profile (m, outward).
+    lead_left, lead_right : ndarray, shape (n,)
+        Contact point ahead of the wheel's centre plane (m), with yaw.
+    second_left, second_right : ndarray, shape (n,)
+        Second contact point on the wheel (m), NaN if none.
+    curvature_wheel_left, curvature_wheel_right : ndarray, shape (n,)
+        Lateral curvature of the wheel profile at the contact (1/m, convex +).
+    curvature_rail_left, curvature_rail_right : ndarray, shape (n,)
+        Lateral curvature of the rail profile at the contact (1/m, convex +).
+    """
 
     y: np.ndarray
     roll: np.ndarray
-    z: np.ndarray  # wheelset centre lift relative to y = 0 (m)
-    centre_height: np.ndarray  # wheelset centre above the rail profiles' origin (m)
+    z: np.ndarray
+    centre_height: np.ndarray
     r_left: np.ndarray
     r_right: np.ndarray
     angle_left: np.ndarray
     angle_right: np.ndarray
-    s_wheel_left: np.ndarray  # contact point on each wheel profile (m, outward)
+    s_wheel_left: np.ndarray
     s_wheel_right: np.ndarray
-    s_rail_left: np.ndarray  # ... and on each rail profile
+    s_rail_left: np.ndarray
     s_rail_right: np.ndarray
-    lead_left: np.ndarray  # contact point ahead of the wheel's centre plane (m), yaw ≠ 0
+    lead_left: np.ndarray
     lead_right: np.ndarray
-    second_left: np.ndarray  # second contact point on the wheel (m), NaN if none
+    second_left: np.ndarray
     second_right: np.ndarray
-    curvature_wheel_left: np.ndarray  # lateral profile curvatures at the contact (1/m, convex +)
+    curvature_wheel_left: np.ndarray
     curvature_wheel_right: np.ndarray
     curvature_rail_left: np.ndarray
     curvature_rail_right: np.ndarray
@@ -102,13 +137,26 @@ class ContactTable:
         return self.r_left - self.r_right
 
     def jumps(self) -> np.ndarray:
-        """y (m) between grid points where a contact point jumps along a wheel by more than JUMP."""
+        """Where a contact point jumps along a wheel by more than JUMP between grid points.
+
+        Returns
+        -------
+        ndarray
+            y midway between the two grid points of each jump (m).
+        """
         d = np.maximum(np.abs(np.diff(self.s_wheel_left)), np.abs(np.diff(self.s_wheel_right)))
         k = np.flatnonzero(d > JUMP)
         return 0.5 * (self.y[k] + self.y[k + 1])
 
     def flange_contact_onset(self) -> float:
-        """Smallest |y| (m) at which either wheel's contact angle exceeds FLANGE_ANGLE; NaN if none."""
+        """Where the flange takes the contact.
+
+        Returns
+        -------
+        float
+            Smallest |y| (m) at which either wheel's contact angle exceeds FLANGE_ANGLE; NaN
+            if none.
+        """
         hit = (self.angle_left > FLANGE_ANGLE) | (self.angle_right > FLANGE_ANGLE)
         return float(np.min(np.abs(self.y[hit]))) if hit.any() else float("nan")
 
@@ -218,191 +266,6 @@ def contact_table(track: Track, y: npt.ArrayLike, yaw: npt.ArrayLike = 0.0) -> C
         curvature_rail_left=curv(at(zr1, rs0, drs, srL), at(zr2, rs0, drs, srL))[1:],
         curvature_rail_right=curv(at(zr1, rs0, drs, srR), at(zr2, rs0, drs, srR))[1:],
     )
-
-
-@njit(cache=True)
-def _rail(Y: float, side: float, geo: Geo) -> tuple[float, float]:
-    """Rail height and slope dZ/dY at global lateral position Y on one side; (inf, 0) off the rail."""
-    zr, drs, rs0, er = geo[5], geo[4], geo[3], geo[7]
-    v = (side * Y - er - rs0) / drs
-    j = int(np.floor(v))
-    if j < 0 or j >= zr.size - 1:
-        return np.inf, 0.0
-    q = v - j
-    return zr[j] * (1.0 - q) + zr[j + 1] * q, side * (zr[j + 1] - zr[j]) / drs
-
-
-@njit(cache=True, inline="always")
-def _sincos(theta: float) -> tuple[float, float]:
-    """sin θ, cos θ for the small contact angles around a yawed wheel (|θ| < 0.2: error < 3e-9)."""
-    t2 = theta * theta
-    return theta * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0)), 1.0 - t2 / 2.0 * (
-        1.0 - t2 / 12.0 * (1.0 - t2 / 30.0)
-    )
-
-
-@njit(cache=True, inline="always")
-def _gap_point(
-    rho: float,
-    yb: float,
-    y: float,
-    c: float,
-    sn: float,
-    cy: float,
-    sy: float,
-    side: float,
-    geo: Geo,
-) -> tuple[float, float, float]:
-    """(gap, θ, Y) of one wheel circle (radius rho at lateral yb from the centre, +1 left / −1 right
-    side) over its rail, z = 0, with cos/sin of roll (c, sn) and yaw (cy, sy); Y where it touches.
-
-    A yawed wheel touches a prismatic rail ahead of or behind its axle, at the angle θ from its
-    bottom where the gap is stationary: θ = (dZ_rail/dY) sin ψ / cos φ (small θ, two passes)."""
-    theta, st, ct = 0.0, 0.0, 1.0
-    if sy != 0.0:
-        for _ in range(2):
-            _, slope = _rail(y + rho * st * sy + (yb * c + rho * ct * sn) * cy, side, geo)
-            theta = slope * sy / c
-            st, ct = _sincos(theta)
-    Y = y + rho * st * sy + (yb * c + rho * ct * sn) * cy
-    height, _ = _rail(Y, side, geo)
-    if height == np.inf:
-        return np.inf, theta, Y
-    return yb * sn - rho * ct * c - height, theta, Y
-
-
-@njit(cache=True)
-def _gap_at(
-    u: float, y: float, phi: float, psi: float, side: float, geo: Geo
-) -> tuple[float, float, float]:
-    """(gap, θ, Y of the contact) at the fractional wheel grid index u."""
-    ws0, dws, hw, ew, r0 = geo[0], geo[1], geo[2], geo[6], geo[8]
-    k = min(max(int(np.floor(u)), 0), hw.size - 2)
-    t = u - k
-    rho = r0 + hw[k] * (1.0 - t) + hw[k + 1] * t
-    return _gap_point(
-        rho,
-        side * (ew + ws0 + dws * u),
-        y,
-        np.cos(phi),
-        np.sin(phi),
-        np.cos(psi),
-        np.sin(psi),
-        side,
-        geo,
-    )
-
-
-@njit(cache=True)
-def _gaps(
-    y: float, phi: float, psi: float, side: float, geo: Geo, gap: np.ndarray, stride: int = 1
-) -> None:
-    """The gap at every stride-th wheel grid point, with the trigonometry of φ and ψ taken once."""
-    ws0, dws, hw, ew, r0 = geo[0], geo[1], geo[2], geo[6], geo[8]
-    c, sn, cy, sy = np.cos(phi), np.sin(phi), np.cos(psi), np.sin(psi)
-    for m in range(gap.size):
-        i = m * stride
-        gap[m] = _gap_point(r0 + hw[i], side * (ew + ws0 + dws * i), y, c, sn, cy, sy, side, geo)[0]
-
-
-@njit(cache=True)
-def _refined(
-    i: float, y: float, phi: float, psi: float, side: float, geo: Geo, width: int = 1
-) -> tuple[float, float]:
-    """(index, gap) of the continuous minimum near grid point i: golden section on [i − width, i + width]."""
-    lo, hi = max(i - float(width), 0.0), min(i + float(width), geo[2].size - 1.0)
-    g = 0.3819660112501051
-    a, b = lo + g * (hi - lo), hi - g * (hi - lo)
-    fa, fb = _gap_at(a, y, phi, psi, side, geo)[0], _gap_at(b, y, phi, psi, side, geo)[0]
-    for _ in range(40 + 3 * (width > 1)):
-        if fa < fb:
-            hi, b, fb = b, a, fa
-            a = lo + g * (hi - lo)
-            fa = _gap_at(a, y, phi, psi, side, geo)[0]
-        else:
-            lo, a, fa = a, b, fb
-            b = hi - g * (hi - lo)
-            fb = _gap_at(b, y, phi, psi, side, geo)[0]
-    u = 0.5 * (lo + hi)
-    return u, _gap_at(u, y, phi, psi, side, geo)[0]
-
-
-@njit(cache=True)
-def _second(gap: np.ndarray, first: int, apart: int) -> int:
-    """Index of the lowest other local minimum within SECOND_POINT_GAP of the first, or −1."""
-    best, bi = np.inf, -1
-    g0 = gap[first]
-    for i in range(1, gap.size - 1):
-        if abs(i - first) >= apart and gap[i] <= gap[i - 1] and gap[i] <= gap[i + 1]:
-            if gap[i] - g0 < SECOND_POINT_GAP and gap[i] < best:
-                best, bi = gap[i], i
-    return bi
-
-
-@njit(cache=True)
-def _imbalance(y: float, phi: float, psi: float, geo: Geo, gL: np.ndarray, gR: np.ndarray) -> float:
-    """Left minus right minimum gap; the search scans every COARSE-th grid point, then refines."""
-    _gaps(y, phi, psi, 1.0, geo, gL, COARSE)
-    _gaps(y, phi, psi, -1.0, geo, gR, COARSE)
-    left = _refined(int(np.argmin(gL)) * COARSE, y, phi, psi, 1.0, geo, COARSE)[1]
-    right = _refined(int(np.argmin(gR)) * COARSE, y, phi, psi, -1.0, geo, COARSE)[1]
-    return left - right
-
-
-@njit(cache=True)
-def _roll(y: float, psi: float, geo: Geo, gL: np.ndarray, gR: np.ndarray) -> float:
-    """The roll (rad) at which both wheels touch: Illinois regula falsi on the gap imbalance,
-    which rises with roll (lifting the left wheel opens its gap and closes the right one)."""
-    lo, hi = -ROLL_BRACKET, ROLL_BRACKET
-    gL, gR = gL[: (gL.size - 1) // COARSE + 1], gR[: (gR.size - 1) // COARSE + 1]
-    flo = _imbalance(y, lo, psi, geo, gL, gR)
-    fhi = _imbalance(y, hi, psi, geo, gL, gR)
-    side = 0
-    p = 0.0
-    for _ in range(100):
-        p = (lo * fhi - hi * flo) / (fhi - flo)
-        f = _imbalance(y, p, psi, geo, gL, gR)
-        if f == 0.0 or hi - lo < 1e-11:
-            break
-        if f > 0.0:
-            hi, fhi = p, f
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        else:
-            lo, flo = p, f
-            if side == -1:
-                fhi *= 0.5
-            side = -1
-    return p
-
-
-@njit(cache=True)
-def _solve(ys: np.ndarray, psis: np.ndarray, geo: Geo) -> tuple[np.ndarray, ...]:
-    """Per (y, ψ): roll, centre height, wheel grid indices of the contacts (left, right),
-    of the second points (−1: none), contact Y and θ (left, right)."""
-    n = ys.size
-    phi, zc, iL, iR = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    yc, th = np.empty((2, n)), np.empty((2, n))
-    jL, jR = np.empty(n, np.int64), np.empty(n, np.int64)
-    hw = geo[2]
-    gL, gR = np.empty(hw.size), np.empty(hw.size)
-    apart = int(SECOND_POINT_APART / geo[1])
-    for m in range(n):
-        y, psi = ys[m], psis[m]
-        p = _roll(y, psi, geo, gL, gR)
-        _gaps(y, p, psi, 1.0, geo, gL)
-        _gaps(y, p, psi, -1.0, geo, gR)
-        a, b = int(np.argmin(gL)), int(np.argmin(gR))
-        iL[m], left = _refined(a, y, p, psi, 1.0, geo)
-        iR[m], right = _refined(b, y, p, psi, -1.0, geo)
-        phi[m], zc[m] = p, -0.5 * (left + right)
-        jL[m], jR[m] = _second(gL, a, apart), _second(gR, b, apart)
-        for k in range(2):
-            _, th[k, m], yc[k, m] = _gap_at(
-                iL[m] if k == 0 else iR[m], y, p, psi, 1.0 - 2.0 * k, geo
-            )
-    return phi, zc, iL, iR, jL, jR, yc[0], yc[1], th[0], th[1]
 
 
 def _geo(track: Track) -> Geo:
