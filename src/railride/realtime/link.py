@@ -19,14 +19,11 @@ wrong magic or version, unknown type, bad values) are dropped and counted by rea
 
 from __future__ import annotations
 
-import hashlib
-import hmac
 import os
 import select
 import socket
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from railride.errors import InputError
 from railride.realtime.clock import now_ns
@@ -44,86 +41,17 @@ from railride.realtime.protocol import (
     decode,
     encode,
 )
+from railride.realtime.signing import TAG_SIZE as TAG_SIZE  # re-exported: the link's names
+from railride.realtime.signing import Signer as Signer
+from railride.realtime.signing import read_key as read_key
 
 WINDOW = 1 << 12  # seq ahead or behind the last accepted still taken as one stream (8 s at 500 Hz)
 RCVBUF = 1 << 20  # bytes asked for the receive buffer
 SESSIONS_KEPT = 8  # sessions tracked per message type (a few peers, restarts)
 SENT = {t: f"sent_{t.name}" for t in MsgType}  # Counters.by_type keys
 RECEIVED = {t: f"recv_{t.name}" for t in MsgType}
-TAG_SIZE = 16  # bytes: HMAC-SHA256 truncated to 128 bits (as RFC 4868's HMAC-SHA-256-128)
-KEY_MIN = 16  # bytes a key file must hold
 POLL_LIMIT = 512  # datagrams taken per poll at most: a flood cannot hold a node in its drain
 Destinations = Iterable[tuple[str, int]]  # (host, port) of each receiver
-
-
-def read_key(path: str | Path) -> bytes:
-    """The shared key in a key file.
-
-    Parameters
-    ----------
-    path : str or Path
-        The key file, e.g. the output of ``head -c 32 /dev/urandom | base64``.
-
-    Returns
-    -------
-    bytes
-        Its bytes, surrounding whitespace removed.
-
-    Raises
-    ------
-    InputError
-        The file cannot be read, or holds fewer than `KEY_MIN` bytes.
-    """
-    try:
-        key = Path(path).read_bytes().strip()
-    except OSError as exc:
-        raise InputError(
-            f"cannot read the key file: {exc.strerror}", source=str(path), key="--key"
-        ) from None
-    if len(key) < KEY_MIN:
-        raise InputError(
-            f"the key file holds {len(key)} bytes, at least {KEY_MIN} expected",
-            source=str(path),
-            key="--key",
-        )
-    return key
-
-
-class Signer:
-    """Appends and checks the tag of each datagram: HMAC-SHA256 over the whole datagram
-    (header and payload) with the shared key, truncated to `TAG_SIZE` bytes."""
-
-    def __init__(self, key: bytes):
-        self._mac = hmac.new(key, digestmod=hashlib.sha256)
-
-    def tag(self, data: Datagram) -> bytes:
-        """The `TAG_SIZE`-byte tag of ``data``."""
-        mac = self._mac.copy()
-        mac.update(data)
-        return mac.digest()[:TAG_SIZE]
-
-    def sign(self, data: Datagram) -> bytes:
-        """``data`` with its tag appended."""
-        return bytes(data) + self.tag(data)
-
-    def verify(self, data: Datagram) -> memoryview | None:
-        """The datagram without its tag if the tag is right, else None.
-
-        Parameters
-        ----------
-        data : bytes, bytearray or memoryview
-            A datagram as received, tag last.
-
-        Returns
-        -------
-        memoryview or None
-            A view of ``data`` without the tag; None for a wrong tag or a datagram no
-            longer than one.
-        """
-        if len(data) <= TAG_SIZE:
-            return None
-        body = memoryview(data)[:-TAG_SIZE]
-        return body if hmac.compare_digest(self.tag(body), data[-TAG_SIZE:]) else None
 
 
 def parse_address(text: str, default_host: str = "127.0.0.1") -> tuple[str, int]:
@@ -203,7 +131,29 @@ def free_port_block(n: int, host: str = "127.0.0.1") -> int:
 
 @dataclass
 class Counters:
-    """What an endpoint counted: packets accepted and dropped by reason, sent, lost."""
+    """What an endpoint counted: packets accepted and dropped by reason, sent, lost.
+
+    Attributes
+    ----------
+    received : int
+        Packets accepted.
+    malformed, version : int
+        Datagrams that did not decode: malformed, or of another protocol version.
+    duplicate, out_of_order : int
+        Packets dropped as a duplicate or out of order (`SequenceTracker`).
+    lost, resync : int
+        Packets missing from the sequences; new sessions seen after the first.
+    jumps, rebased : int
+        Packets with a seq further than WINDOW from the last (dropped); sessions re-based
+        after a jump (the next packet followed on from it).
+    unauthenticated, refused : int
+        With a key, datagrams without a valid tag; packets accepted here and refused by
+        the node's own range checks.
+    sent, send_errors : int
+        Datagrams sent, and sends the socket refused.
+    by_type : dict of str to int
+        Packets sent and received per type ("sent_<TYPE>", "recv_<TYPE>").
+    """
 
     received: int = 0
     malformed: int = 0
@@ -211,11 +161,11 @@ class Counters:
     duplicate: int = 0
     out_of_order: int = 0
     lost: int = 0
-    resync: int = 0  # new sessions seen after the first
-    jumps: int = 0  # seq further than WINDOW from the last: dropped
-    rebased: int = 0  # sessions re-based after a jump (the next packet followed on from it)
-    unauthenticated: int = 0  # with a key: datagrams without a valid tag
-    refused: int = 0  # accepted here, refused by the node's own range checks
+    resync: int = 0
+    jumps: int = 0
+    rebased: int = 0
+    unauthenticated: int = 0
+    refused: int = 0
     sent: int = 0
     send_errors: int = 0
     by_type: dict[str, int] = field(default_factory=dict)
@@ -243,7 +193,13 @@ class SequenceTracker:
     way is a jump: dropped and counted, and remembered; the next packet that follows on
     from it within the window re-bases the session there (a peer that really jumped is
     followed after one packet). A single forged or stray seq therefore costs nothing and
-    two forged in a row cost the genuine sender one packet, never the stream."""
+    two forged in a row cost the genuine sender one packet, never the stream.
+
+    Parameters
+    ----------
+    counters : Counters
+        Where it counts.
+    """
 
     def __init__(self, counters: Counters):
         self.counters = counters
@@ -251,8 +207,18 @@ class SequenceTracker:
         self._jumped: dict[tuple[int, int], int] = {}  # (type, session) → seq of a jump
 
     def accept(self, header: Header) -> bool:
-        """Whether a packet with ``header`` is taken (in order, not a duplicate, not a
-        jump); counts what it is not, and what went missing."""
+        """Whether a packet is taken (in order, not a duplicate, not a jump); counts what
+        it is not, and what went missing.
+
+        Parameters
+        ----------
+        header : Header
+            The packet's header.
+
+        Returns
+        -------
+        bool
+        """
         sessions = self._last.setdefault(header.type, {})
         last = sessions.get(header.session)
         if last is None:
@@ -293,11 +259,22 @@ class SequenceTracker:
 
 @dataclass
 class Packet:
-    """A datagram accepted: its header, its message, who sent it, when it arrived (ns,
-    monotonic)."""
+    """A datagram accepted.
+
+    Attributes
+    ----------
+    header : Header
+        Its header.
+    message : Message or None
+        Its message; None: a header the GUI gateway took without its payload.
+    source : tuple of (str, int)
+        Who sent it (host, port).
+    t_recv_ns : int
+        When it arrived (ns, monotonic clock).
+    """
 
     header: Header
-    message: Message | None  # None: a header the GUI gateway took without its payload
+    message: Message | None
     source: tuple[str, int]
     t_recv_ns: int
 
@@ -305,7 +282,24 @@ class Packet:
 class Endpoint:
     """A UDP socket bound to ``bind`` (host, port; port 0 for any), non-blocking. With a
     ``key`` (bytes, `read_key`) every datagram sent carries its `Signer` tag and every one
-    received without a valid tag is dropped and counted (``unauthenticated``)."""
+    received without a valid tag is dropped and counted (``unauthenticated``).
+
+    Parameters
+    ----------
+    bind : tuple of (str, int), default ("127.0.0.1", 0)
+        The address to bind (port 0: any free one).
+    rcvbuf : int or None, default RCVBUF
+        Receive buffer asked for (bytes; capped by the kernel); None: the kernel's.
+    tap : callable or None
+        Sees every datagram received: tap(bytes, source, t_recv_ns).
+    key : bytes or None
+        The shared key; None: unsigned.
+
+    Raises
+    ------
+    InputError
+        The address cannot be bound (key ``address``).
+    """
 
     def __init__(
         self,
@@ -479,7 +473,13 @@ class Endpoint:
         self.sock.close()
 
     def summary(self) -> dict[str, int]:
-        """Every counter, and the packets sent and received per type."""
+        """Every counter, and the packets sent and received per type.
+
+        Returns
+        -------
+        dict of str to int
+            The `Counters` by name and ``by_type``'s entries.
+        """
         c = self.counters
         return {
             "sent": c.sent,
