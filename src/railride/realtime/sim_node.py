@@ -39,9 +39,7 @@ import numpy as np
 
 from railride.files import to_json
 from railride.model.assembly import GRAVITY
-from railride.realtime.car import (
-    RealtimeCar,
-)
+from railride.realtime.car import RealtimeCar
 from railride.realtime.clock import (
     Durations,
     Pacer,
@@ -76,8 +74,27 @@ SENSOR_SCALARS = [f.name for f in fields(TcuSensor)][:8]  # the fields before th
 
 @dataclass
 class SimConfig:
-    """Rates (Hz), timeout (s), peers: lists of (host, port); spin (s) before each tick;
-    real-time scheduling if permitted; the run started at once or READY for START."""
+    """The server's settings.
+
+    Attributes
+    ----------
+    dt : float, default 0.001
+        The step (s).
+    state_rate, sensor_rate, preview_rate : float
+        VEHICLE_STATE, TCU_SENSOR and TRACK_PREVIEW rates (Hz; defaults 200, 500, 20).
+    timeout : float, default 0.1
+        Age beyond which a tilt command is not applied (s of simulation time).
+    tcu, subscribers : list of (str, int)
+        Addresses (host, port) of the TCU and of the subscribers.
+    external_tcu : bool, default True
+        Tilt commands from a TCU over UDP; False: from the internal reference TCU.
+    spin : float, default 0.0002
+        The pacer's spin before each tick, in which the socket is drained (s).
+    realtime : bool, default True
+        Real-time scheduling if permitted.
+    autostart : bool, default True
+        RUNNING from the first step; else READY until START.
+    """
 
     dt: float = 0.001
     state_rate: float = 200.0
@@ -89,7 +106,7 @@ class SimConfig:
     external_tcu: bool = True
     spin: float = 0.0002
     realtime: bool = True
-    autostart: bool = True  # RUNNING from the first step; else READY until START
+    autostart: bool = True
 
 
 def _every(rate: float, dt: float) -> int:
@@ -97,7 +114,21 @@ def _every(rate: float, dt: float) -> int:
 
 
 class SimNode:
-    """The car, its link and its bookkeeping; `tick` is one fixed step."""
+    """The car, its link and its bookkeeping; `tick` is one fixed step.
+
+    Parameters
+    ----------
+    car : RealtimeCar
+        The car on its line.
+    link : Endpoint
+        The server's UDP endpoint.
+    config : SimConfig
+        Its settings.
+    internal_tcu : ReferenceTcu or None
+        The reference TCU run in this process, or None.
+    log : callable, default: print to stderr
+        Where events are logged, one line of text each.
+    """
 
     def __init__(
         self,
