@@ -60,7 +60,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.supervisor",
     "railride.gui.viewer",
     "railride.gui.web",
-    "railride.scenario.curving",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change

@@ -9,7 +9,7 @@ from scipy import stats
 
 from railride.analysis.sweep import SpectralRoute, vehicle_outputs
 from railride.engine import discretize, simulate, state_space
-from railride.scenario.curving import _rail_inputs
+from railride.scenario.curving_plant import _rail_inputs
 from railride.track.geometry import RAIL_SPACING
 from railride.track.irregularities import synthesise
 

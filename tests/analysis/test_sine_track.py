@@ -1,6 +1,6 @@
 """Complex H against the time-domain engine: one track component as a pure sine, run
 through the project's own input maps (`engine.excitation.rail_inputs` for the vertical car,
-`scenario.curving._rail_inputs` for the lateral one), the steady-state response fitted as
+`scenario.curving_plant._rail_inputs` for the lateral one), the steady-state response fitted as
 Re[Y·e^(jΩ·s_lead(t))]: Y/A must equal H_c(f) at f = VΩ/2π, magnitude and phase — the
 component gains, their signs relative to each other, the spatial derivative and the
 wheelbase delays."""
@@ -13,7 +13,7 @@ from railride.analysis.sweep import vehicle_outputs
 from railride.engine import discretize, simulate, state_space
 from railride.engine.excitation import lead_motion, rail_inputs
 from railride.model.outputs import Output
-from railride.scenario.curving import _rail_inputs
+from railride.scenario.curving_plant import _rail_inputs
 from railride.track.geometry import RAIL_SPACING
 
 DT, A = 1e-3, 1e-3

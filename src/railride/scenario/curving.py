@@ -37,10 +37,16 @@ from railride.control.tilt import Gains, TiltController, TiltSettings, TiltSyste
 from railride.engine import discretize, simulate, state_space
 from railride.errors import InputError
 from railride.limits import bound
-from railride.model.assembly import GRAVITY, LinearModel, assemble
+from railride.model.assembly import LinearModel, assemble
 from railride.model.checks import check_vehicle
 from railride.model.outputs import Output
-from railride.model.statics import static_response
+from railride.scenario.curving_plant import (  # noqa: F401 (public names, importable here)
+    FLOOR_HEIGHT,
+    gains,
+    outputs_for,
+    system_dt,
+    track_inputs,
+)
 from railride.scenario.curving_schema import (  # noqa: F401 (public names, importable here)
     COARSEST_DT,
     CONTACTS,
@@ -52,7 +58,6 @@ from railride.scenario.curving_schema import (  # noqa: F401 (public names, impo
     load_scenario,
 )
 from railride.scenario.schema import vehicle_for
-from railride.track.frame import frame_motion_along
 from railride.track.irregularities import synthesise
 from railride.track.linefile import resolve_line
 from railride.track.quasistatic import plane_acceleration
@@ -60,26 +65,81 @@ from railride.track.quasistatic import plane_acceleration
 if TYPE_CHECKING:
     from railride.scenario.curving_contact import ContactCar, Records
 
-FLOOR_HEIGHT = 1.1  # m above rail: passenger floor of the car body [rec: usual 1.1-1.25 m]
-
 
 @dataclass
 class Run:
-    """One strategy's record: times, outputs by name, tilt commands, limit counts and the
-    tilt loop's stability margins (`railride.control.tilt_margins`)."""
+    """One strategy's record: outputs by name, tilt commands, limit counts and the tilt
+    loop's stability margins (`railride.control.tilt_margins`).
+
+    Attributes
+    ----------
+    strategy : str
+        The tilt strategy, or "passive" for a car without tilt.
+    outputs : dict of str to ndarray, shape (n_t,)
+        The channels of `outputs_for` (m/s², rad, rad/s, m, N·m) and the bolster angles
+        "bolster_<j>" (rad), at CurvingResult.t.
+    command : ndarray, shape (n_t,)
+        The front bolster's angle (rad).
+    hits : dict of str to int
+        Steps at each servo limit (angle, rate, torque).
+    margins : dict or None
+        The tilt loop's margins (`railride.control.tilt_margins.margins`).
+    loop : tuple or None
+        (f (Hz), L(f)) of the tilt loop; None without feedback.
+    contact : Records or None
+        Wheel-rail: this strategy's records on contact.
+    measured : tuple or None
+        The tilt loop's measurements (exo, shape (n_measured, n_t), and their plant rows).
+    """
 
     strategy: str
     outputs: dict[str, np.ndarray]
     command: np.ndarray
     hits: dict[str, int]
     margins: dict | None = None
-    loop: tuple | None = None  # (f (Hz), L(f)) of the tilt loop, None without feedback
-    contact: Records | None = None  # wheel-rail: this strategy's records on contact
-    measured: tuple | None = None  # the tilt loop's (exo (n_measured, n_t), rows)
+    loop: tuple | None = None
+    contact: Records | None = None
+    measured: tuple | None = None
 
 
 @dataclass
 class CurvingResult:
+    """A curving run (`run`): the section's records, one `Run` per strategy.
+
+    Attributes
+    ----------
+    scenario : CurvingScenario
+        The scenario.
+    source : str
+        Its file.
+    vehicle : railride.vehicles.Vehicle
+        The vehicle.
+    model : LinearModel
+        Its assembled model.
+    line : railride.track.geometry.Line
+        The line.
+    t : ndarray, shape (n_t,)
+        Times (s).
+    s_car : ndarray, shape (n_t,)
+        The car centre's position along the line (m).
+    speed : float
+        Speed (m/s).
+    a_track : ndarray, shape (n_t,)
+        Track-plane lateral acceleration at the car centre (m/s²).
+    cant_rate : ndarray, shape (n_t,)
+        Track-plane roll rate at the car (rad/s).
+    suspension_roll : float
+        The suspension roll coefficient (dimensionless).
+    runs : list of Run
+        The strategy asked for first, then those assessed.
+    tilting : bool
+        Whether the car tilts.
+    compensation : float
+        The compensation ratio C.
+    locked : dict of str to ndarray or None
+        Tilting car, tilt held at 0: the track-driven response by channel.
+    """
+
     scenario: CurvingScenario
     source: str
     vehicle: object
@@ -88,136 +148,77 @@ class CurvingResult:
     t: np.ndarray
     s_car: np.ndarray
     speed: float
-    a_track: np.ndarray  # track-plane lateral acceleration at the car centre, m/s²
-    cant_rate: np.ndarray  # track-plane roll rate at the car, rad/s
+    a_track: np.ndarray
+    cant_rate: np.ndarray
     suspension_roll: float
     runs: list[Run]
     tilting: bool
     compensation: float
-    locked: dict[str, np.ndarray] | None = (
-        None  # tilting car, tilt held at 0: track-driven response
-    )
-
-
-def outputs_for(model: LinearModel) -> list[Output]:
-    """The channels the scenario records and the tilt system reads."""
-    out = [
-        Output("floor_ay", "specific_force", "car_body", (0.0, 0.0, FLOOR_HEIGHT), "y"),
-        Output("car_roll", "rotation", "car_body", direction="x"),
-        Output("car_roll_rate", "angular_velocity", "car_body", direction="x"),
-        Output("car_y", "displacement", "car_body", direction="y"),
-        Output("sensor_ay", "specific_force", "bogie_1", model.description.body("bogie_1").cg, "y"),
-    ]
-    out += [
-        Output(f"bolster_torque_{j}", "reaction", channel=f"bolster_{j}")
-        for j in (1, 2)
-        if f"bolster_{j}" in [c.name for c in model.inputs]
-    ]
-    return out
-
-
-def gains(model: LinearModel, outputs: list[Output]) -> Gains:
-    """Quasi-static floor and sensor gains per unit a_t, floor gain per radian of tilt."""
-    floor, sensor = outputs[0], outputs[4]
-    per_at = static_response(model, [floor, sensor], frame={"y": 1.0})
-    names = [c.name for c in model.inputs]
-    tilt = [n for n in names if n.startswith("bolster_")]
-    per_tilt = (
-        static_response(model, [floor], inputs=dict.fromkeys(tilt, 1.0))[0] if tilt else GRAVITY
-    )
-    return Gains(float(per_at[0]), float(per_tilt), float(per_at[1]))
-
-
-def track_inputs(model: LinearModel, system, line, irregularity, s_car, v: float) -> np.ndarray:
-    """Exogenous input records (n_inputs, n_t) at constant speed ``v`` (m/s)."""
-    names = list(system.inputs)
-    u = np.zeros((len(names), s_car.size))
-    G, dt = line.rail_spacing, system_dt(s_car, v)
-    for body in model.description.bodies:
-        s = s_car + body.cg[0]
-        state = line.evaluate(s)
-        a_t, a_t_rate, omega, alpha, yaw, yaw_rate = frame_motion_along(
-            v,
-            state.curvature,
-            state.curvature_rate,
-            state.cant,
-            state.cant_rate,
-            state.cant_rate2,
-            G,
-            GRAVITY,
-        )
-        integral = np.concatenate(
-            [
-                [0.0],
-                np.cumsum(
-                    dt / 2 * (a_t[1:] + a_t[:-1]) + dt * dt / 12 * (a_t_rate[:-1] - a_t_rate[1:])
-                ),
-            ]
-        )
-        h = body.cg[2]
-        values = {
-            "y": (integral - h * omega, a_t - h * alpha),
-            "roll": (omega, alpha),
-            "yaw": (yaw, yaw_rate),
-        }
-        for dof in body.dofs:
-            u[names.index(f"v:{body.name}.{dof}")] = values[dof][0]
-            u[names.index(f"vdot:{body.name}.{dof}")] = values[dof][1]
-    if irregularity is not None:
-        _rail_inputs(model, names, u, irregularity, s_car, v, G)
-    return u
-
-
-def system_dt(s_car: np.ndarray, v: float) -> float:
-    return float(s_car[1] - s_car[0]) / v if s_car.size > 1 else 0.0
-
-
-def _rail_inputs(model, names, u, irr, s_car, v, G) -> None:
-    d1 = next(abs(e.b.at[1]) for e in model.description.elements if e.group == "primary vertical")
-    at_wheelset: dict[float, dict] = {}  # the components at each wheelset, read once
-    for channel in model.inputs:
-        kind, _, wheel = channel.name.partition(":")
-        if kind not in ("y", "z", "x"):
-            continue
-        s = s_car + channel.x
-        if channel.x not in at_wheelset:
-            at_wheelset[channel.x] = {
-                name: irr.component_and_slope(name, s)
-                for name in ("alignment", "vertical", "cross_level")
-            }
-        c = at_wheelset[channel.x]
-        sign = 1.0 if channel.rail == "left" else -1.0
-        if kind == "y":
-            value, slope = c["alignment"]
-        elif kind == "z":
-            value = c["vertical"][0] - sign * d1 / G * c["cross_level"][0]
-            slope = c["vertical"][1] - sign * d1 / G * c["cross_level"][1]
-        else:
-            value = -sign * d1 * c["alignment"][1]
-            slope = np.gradient(value, s) if s.size > 1 else np.zeros_like(s)
-        u[names.index(f"w:{channel.name}")] = value
-        u[names.index(f"wdot:{channel.name}")] = v * slope
+    locked: dict[str, np.ndarray] | None = None
 
 
 @dataclass(frozen=True)
 class Setup:
-    """A curving run's vehicle, line, model and extent, checked before any work (`prepare`)."""
+    """A curving run's vehicle, line, model and extent, checked before any work (`prepare`).
+
+    Attributes
+    ----------
+    vehicle : railride.vehicles.Vehicle
+        The vehicle.
+    line : railride.track.geometry.Line
+        The line.
+    model : LinearModel
+        The vehicle's assembled model.
+    outputs : list of Output
+        `outputs_for` the model.
+    speed : float
+        Speed (m/s).
+    precedence : float
+        This car's front bogie behind the leading one's (m).
+    section : tuple of 2 float
+        (s0, s1), the run's extent along the line (m).
+    train_length : float
+        Length of the train (m).
+    bogie_half_spacing : float
+        l_b (m).
+    contact : ContactCar or None
+        Wheel-rail: the car on its wheelsets.
+    """
 
     vehicle: object
     line: object
     model: LinearModel
     outputs: list[Output]
-    speed: float  # m/s
-    precedence: float  # m, this car's front bogie behind the leading one's
-    section: tuple[float, float]  # (s0, s1), m along the line
-    train_length: float  # m
-    bogie_half_spacing: float  # m
-    contact: ContactCar | None = None  # wheel-rail: the car on its wheelsets
+    speed: float
+    precedence: float
+    section: tuple[float, float]
+    train_length: float
+    bogie_half_spacing: float
+    contact: ContactCar | None = None
 
 
 def prepare(scenario: CurvingScenario, source: str, vehicle=None) -> Setup:
-    """Load and check what the run needs, and its size against the limits; ``vehicle``, when
-    given, is used instead of loading ``scenario.vehicle``."""
+    """Load and check what the run needs, and its size against the limits.
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        The scenario.
+    source : str
+        Its file, named by the errors.
+    vehicle : railride.vehicles.Vehicle, optional
+        Used instead of loading ``scenario.vehicle``.
+
+    Returns
+    -------
+    Setup
+
+    Raises
+    ------
+    InputError
+        A vehicle of another layout, a precedence distance off the train, a section off
+        the line, or a run too large.
+    """
     vehicle = vehicle or vehicle_for(scenario.vehicle, source)
     if vehicle.description.frame != ("y", "roll", "yaw"):
         raise InputError(
@@ -257,8 +258,28 @@ def prepare(scenario: CurvingScenario, source: str, vehicle=None) -> Setup:
 def run(
     scenario: CurvingScenario, source: str, progress=lambda text: None, vehicle=None
 ) -> CurvingResult:
-    """Run the scenario and every strategy it asks to assess; ``vehicle``, when given, is
-    used instead of loading ``scenario.vehicle`` (e.g. one loaded with overrides)."""
+    """Run the scenario and every strategy it asks to assess.
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        The scenario.
+    source : str
+        Its file, named by the errors.
+    progress : callable, optional
+        Called with a short text at each stage.
+    vehicle : railride.vehicles.Vehicle, optional
+        Used instead of loading ``scenario.vehicle`` (e.g. one loaded with overrides).
+
+    Returns
+    -------
+    CurvingResult
+
+    Raises
+    ------
+    InputError
+        As `prepare`.
+    """
     setup = prepare(scenario, source, vehicle)
     vehicle, line, model, outputs = setup.vehicle, setup.line, setup.model, setup.outputs
     v, d, (s0, s1) = setup.speed, setup.precedence, setup.section
@@ -393,8 +414,25 @@ def _check_size(scenario: CurvingScenario, model, outputs, steps: float, source:
 
 
 def tilt_system(scenario: CurvingScenario, strategy: str, params, g: Gains, d: float) -> TiltSystem:
-    """The tilt controller of ``strategy`` with the bolster servos of the vehicle
-    (``params``: its parameters), precedence distance ``d`` (m)."""
+    """The tilt controller of ``strategy`` with the bolster servos of the vehicle.
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        Its ``[tilt]`` settings and time step.
+    strategy : str
+        The strategy.
+    params : railride.vehicles.tilting.TiltingVehicle
+        The vehicle's parameters (its ``tilt`` servo).
+    g : Gains
+        The quasi-static gains (`gains`).
+    d : float
+        Precedence distance (m).
+
+    Returns
+    -------
+    TiltSystem
+    """
     t, tp = scenario.tilt, params.tilt
     max_angle = math.radians(t.max_angle_deg if t.max_angle_deg is not None else tp.max_angle_deg)
     spec = ServoSpec(
