@@ -24,9 +24,10 @@ PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per pac
 
 TO_DO = [  # modules whose public functions and classes still lack these sections
     # being edited by other changes at the time (their owners write the sections)
-    "railride.track.irregularities",
     "railride.comfort.weighting_analog",
     "railride.scenario.run",
+    # its sections would take it past 500 lines: to be split first
+    "railride.track.irregularities",
     # not written yet
     "railride.cli",
     "railride.cli.comfort_cmd",
