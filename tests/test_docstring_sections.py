@@ -24,10 +24,10 @@ PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per pac
 
 TO_DO = [  # modules whose public functions and classes still lack these sections
     # being edited by other changes at the time (their owners write the sections)
+    "railride.comfort.weighting_analog",
+    "railride.scenario.run",
+    # its sections would take it past 500 lines: to be split first
     "railride.track.irregularities",
-    "railride.track.linefile",
-    "railride.track.quasistatic",
-    "railride.track.railml",
     # not written yet
     "railride.cli",
     "railride.cli.comfort_cmd",
@@ -45,16 +45,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.cli.stability_cmd",
     "railride.cli.study_cmd",
     "railride.cli.track_cmd",
-    "railride.comfort.en12299",
-    "railride.comfort.recording",
-    "railride.comfort.report",
-    "railride.comfort.weighting",
-    "railride.contact.conicity",
-    "railride.contact.creep",
-    "railride.contact.geometry",
-    "railride.contact.hertz",
-    "railride.contact.kik_piotrowski",
-    "railride.contact.profiles",
     "railride.gui.access",
     "railride.gui.alarms",
     "railride.gui.clients",
@@ -65,28 +55,15 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.gateway",
     "railride.gui.geometry",
     "railride.gui.monitor",
+    "railride.gui.operator_requests",
     "railride.gui.ride",
     "railride.gui.serve",
     "railride.gui.supervisor",
     "railride.gui.viewer",
-    "railride.realtime.car",
-    "railride.realtime.clock",
-    "railride.realtime.link",
-    "railride.realtime.messages",
-    "railride.realtime.protocol",
-    "railride.realtime.record",
-    "railride.realtime.relay",
-    "railride.realtime.run_control",
-    "railride.realtime.sim_node",
-    "railride.realtime.tcu_node",
-    "railride.scenario.curving",
-    "railride.scenario.curving_report",
-    "railride.scenario.schema",
-    "railride.vehicles.tilting",
+    "railride.gui.web",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
-    "railride.comfort.sperling",  # being edited by another change
-    "railride.model.modes",  # being edited by another change
+    "railride.comfort.weighting",  # being edited by another change
 ]
 
 

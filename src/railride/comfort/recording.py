@@ -91,9 +91,10 @@ class WzRecords:
     Examples
     --------
     >>> import numpy as np
+    >>> from railride.constants import G
     >>> t = np.arange(2500) / 200.0  # 12.5 s: one 10 s record and 2.5 s left over
     >>> records = WzRecords("vertical", 200.0, 10.0)
-    >>> records.process(1.0 + 0.1 * np.sin(2 * np.pi * 2.0 * t))
+    >>> records.process(G + 0.1 * np.sin(2 * np.pi * 2.0 * t))  # gravity: the mean, removed
     >>> summary = records.summary()
     >>> summary["records"], summary["unused_s"], summary["line_spacing_hz"]
     (1, 2.5, 0.1)
@@ -106,7 +107,13 @@ class WzRecords:
         self.records: list[dict[str, Any]] = []
 
     def process(self, x: np.ndarray) -> None:
-        """Evaluate every record that the next chunk ``x`` (m/s², 1-D) completes."""
+        """Evaluate every record that the next chunk completes.
+
+        Parameters
+        ----------
+        x : ndarray, shape (n,)
+            The next samples of the channel (m/s²).
+        """
         buf = np.concatenate((self.held, x))
         whole = buf.size // self.n
         for k in range(whole):
@@ -118,7 +125,16 @@ class WzRecords:
 
     def summary(self) -> dict[str, Any]:
         """Max and mean of each family over the records, each record's values, the bands,
-        the record length and line spacing, and the seconds not evaluated."""
+        the record length and line spacing, and the seconds not evaluated.
+
+        Returns
+        -------
+        dict
+            "direction"; "record_s", "unused_s" (s); "records" (count);
+            "line_spacing_hz" (Hz); "mean_removed"; "bands_hz" (Hz, per form); per family
+            of WZ_FAMILIES {"max", "mean", "values"} (Wz); "rating" (Sperling's words for
+            the per-line max).
+        """
         unused = self.held.size
         if not self.records and unused:
             self._evaluate(self.held)
