@@ -22,6 +22,7 @@ PACKAGES = (
     "vehicles",
     "fmu",
     "analysis",
+    "cli",
 )
 
 

@@ -141,6 +141,15 @@ class Output(Console):
         super().__init__(**options)
 
     def print(self, *objects, **options) -> None:
+        """Print as `rich.console.Console.print` does, a table's columns folding.
+
+        Parameters
+        ----------
+        *objects : object
+            What to print, as `rich.console.Console.print` takes it.
+        **options
+            `rich.console.Console.print`'s options.
+        """
         for item in objects:
             if isinstance(item, Table):
                 for column in item.columns:
@@ -180,8 +189,12 @@ def main(argv: list[str] | None = None) -> None:
     leaves deaf to SIGINT.
 
     A command that needs a package of an extra not installed says which extra to install
-    (exit code 2). Set RAILRIDE_DEBUG=1 to see the traceback instead. ``argv``: the arguments (default:
-    the command line's).
+    (exit code 2). Set RAILRIDE_DEBUG=1 to see the traceback instead.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments; default the command line's.
     """
     previous = signal.signal(signal.SIGTERM, _interrupt)
     try:

@@ -165,7 +165,42 @@ def comfort(
         WZ_RECORD_S, "--wz-record", help="Record length (s) of each Sperling Wz."
     ),
 ) -> None:
-    """Evaluate ride comfort (ISO 2631-1, EN 12299) of an acceleration recording."""
+    """Evaluate ride comfort (ISO 2631-1, EN 12299) of an acceleration recording.
+    \f
+
+    Parameters
+    ----------
+    file : str
+        FILE: the CSV recording, accelerations in m/s², an optional time column (s).
+    rate : float or None
+        ``--rate``: sampling rate (Hz), needed when the file has no time column.
+    columns : str or None
+        ``--columns``: the columns to evaluate, in x,y,z order or as ``name=axis`` pairs.
+    time_column : str or None
+        ``--time-column``: the name of the time column (s).
+    gaps : str
+        ``--gaps``: what to do with gaps in the time column (one of GAP_POLICIES).
+    max_gap : float
+        ``--max-gap``: the longest gap (s) that the ``interpolate`` policy fills.
+    wb_variant : str
+        ``--wb-variant``: the parameter set of the Wb weighting (one of VARIANTS).
+    as_json : bool
+        ``--json``: print the report as JSON instead of tables.
+    plot : Path or None
+        ``--plot``: folder for the PNG plots, replaced if railride wrote it.
+    force : bool
+        ``--force``: replace the ``--plot`` folder even if railride did not write it.
+    chunk_rows : int
+        ``--chunk-rows``: rows of the CSV read per chunk.
+    wz_record : float
+        ``--wz-record``: record length (s) of each Sperling Wz value.
+
+    Raises
+    ------
+    InputError
+        An unreadable recording, an unknown column, variant or gap policy, a gap the policy
+        refuses, or a ``--plot`` folder railride did not write (without ``--force``).
+    """
     if chunk_rows < 1:
         raise InputError(f"--chunk-rows must be at least 1, got {chunk_rows}", key="--chunk-rows")
     if plot is not None:

@@ -154,7 +154,38 @@ def contact(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     plot: Path = typer.Option(None, help="Directory to write PNG plots to."),
 ) -> None:
-    """Δr, contact angles and roll over the lateral displacement, equivalent conicity, flange contact onset."""
+    """Δr, contact angles and roll over the lateral displacement, equivalent conicity, flange contact onset.
+    \f
+
+    Parameters
+    ----------
+    wheel : str
+        WHEEL: the wheel profile, ``s1002`` or a file (.prw, two-column text/CSV in mm).
+    rail : str
+        RAIL: the rail profile, ``60e1`` (``uic60``) or a file (.prr, text/CSV in mm).
+    inclination : float
+        ``--inclination``: rail inclination 1:n (20, 40); 0 for none or a rail file already
+        inclined.
+    gauge : float
+        ``--gauge``: track gauge (mm), measured 14 mm below the top of rail.
+    flange_back : float
+        ``--flange-back``: flange-back spacing of the wheelset (mm).
+    radius : float
+        ``--radius``: wheel radius at the taping line (mm).
+    y_max : float
+        ``--y-max``: largest lateral displacement (mm) of the table.
+    yaw : float
+        ``--yaw``: wheelset yaw angle (mrad), the same at every displacement.
+    as_json : bool
+        ``--json``: print JSON instead of the table.
+    plot : Path or None
+        ``--plot``: directory to write the PNG plots to.
+
+    Raises
+    ------
+    InputError
+        An unknown or unreadable profile, or a dimension out of its range.
+    """
     from railride.contact.conicity import equivalent_conicity
 
     if not 1.0 <= y_max <= 20.0:

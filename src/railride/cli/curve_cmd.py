@@ -26,7 +26,33 @@ def curve(
     ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """Track-plane lateral acceleration, equilibrium cant, cant deficiency, speeds."""
+    """Track-plane lateral acceleration, equilibrium cant, cant deficiency, speeds.
+    \f
+
+    Parameters
+    ----------
+    radius : float
+        ``--radius``: curve radius (m).
+    cant : float
+        ``--cant``: applied cant (mm), raising the outer rail.
+    speed : float
+        ``--speed``: vehicle speed (km/h).
+    rail_spacing : float
+        ``--rail-spacing``: distance G between the rail contact points (mm).
+    tilt : float
+        ``--tilt``: carbody tilt towards the curve centre (deg).
+    cant_deficiency_limit : float
+        ``--cant-deficiency-limit``: cant-deficiency limit (mm) that sets the maximum speed.
+    old_limit : float or None
+        ``--deficiency-limit``: the old, hidden name of ``--cant-deficiency-limit``.
+    as_json : bool
+        ``--json``: print JSON instead of the table.
+
+    Raises
+    ------
+    InputError
+        A radius, cant, speed or spacing out of its range.
+    """
     deficiency_limit = cant_deficiency_limit if old_limit is None else old_limit
     if not (math.isfinite(deficiency_limit) and deficiency_limit >= 0):
         raise InputError(f"must be >= 0 mm, got {deficiency_limit}", key="--cant-deficiency-limit")

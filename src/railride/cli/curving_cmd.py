@@ -27,7 +27,27 @@ def curving(
 ) -> None:
     """Steady curving with flange contact: per wheel the lateral force Y on the rail, the
     load Q, Y/Q and the unloading ΔQ/Q0; per wheelset ΣY against Prud'homme's limit and
-    the angle of attack."""
+    the angle of attack.
+    \f
+
+    Parameters
+    ----------
+    vehicle : str
+        VEHICLE: a shipped full vehicle (``manchester-v1``) or a vehicle file.
+    radius : float
+        ``--radius``: curve radius (m), 100 m to 1e6 m; the curve turns left.
+    cant : float
+        ``--cant``: cant (mm over 1500 mm), 0 to 200 mm.
+    speed : float
+        ``--speed``: vehicle speed (km/h), 5 to 400 km/h.
+    as_json : bool
+        ``--json``: print the result as JSON instead of the table.
+
+    Raises
+    ------
+    InputError
+        A radius, cant or speed outside its range, or a vehicle that does not load.
+    """
     from railride.multibody.analysis.curving import steady_curving
     from railride.multibody.vehicle.full import load
 

@@ -26,7 +26,29 @@ def fmu(
     force: bool = typer.Option(False, "--force", help="Replace OUT if it exists."),
 ) -> None:
     """Export a vehicle as an FMI 2.0 co-simulation FMU: rail inputs (with their rates),
-    frame inputs and actuator forces in, the chosen channels out, SI units."""
+    frame inputs and actuator forces in, the chosen channels out, SI units.
+    \f
+
+    Parameters
+    ----------
+    vehicle : str
+        VEHICLE: a shipped vehicle name or a vehicle file path.
+    out : Path
+        ``--out``: the FMU file to write, a name ending in ``.fmu``.
+    outputs : str
+        ``--outputs``: output channels, comma-separated, named as ``railride frf --output``
+        names them; empty for the car-body and bogie accelerations.
+    time_step : float
+        ``--time-step``: fixed communication step of the FMU (s).
+    force : bool
+        ``--force``: replace OUT if it exists.
+
+    Raises
+    ------
+    InputError
+        An unknown vehicle or channel, a bad step, or an OUT that exists (without
+        ``--force``).
+    """
     from railride.fmu.export import export
 
     names = [n.strip() for n in outputs.split(",") if n.strip()]

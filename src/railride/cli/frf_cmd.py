@@ -144,7 +144,31 @@ def frf(
     plot: Path = typer.Option(None, "--plot", help="Directory for bode.png (and psd.png)."),
 ) -> None:
     """Frequency response of an output to the track components (wheelbase filter included);
-    with --spectrum the output PSD, rms, weighted rms, Sperling Wz and N_MV."""
+    with --spectrum the output PSD, rms, weighted rms, Sperling Wz and N_MV.
+    \f
+
+    Parameters
+    ----------
+    vehicle : str
+        VEHICLE: a shipped vehicle name or a vehicle file path.
+    output : str
+        ``--output``: the output channel, e.g. ``car_body_centre_acceleration``.
+    speed : float
+        ``--speed``: vehicle speed (km/h).
+    spectrum : str or None
+        ``--spectrum``: a track spectrum, ``family:level`` (e.g. ``fra:5``, ``german:low``).
+    fmax : float or None
+        ``--fmax``: highest frequency (Hz); default the spectrum's V/λ_min, or 80 Hz.
+    as_json : bool
+        ``--json``: print the result as JSON instead of the tables.
+    plot : Path or None
+        ``--plot``: directory for ``bode.png`` (and ``psd.png`` with a spectrum).
+
+    Raises
+    ------
+    InputError
+        A speed or top frequency not > 0, an unknown vehicle, output or spectrum (`report`).
+    """
     result, arrays = report(vehicle, output, speed, spectrum, fmax)
     if plot:
         result["plots"] = _plots(result, arrays, plot)

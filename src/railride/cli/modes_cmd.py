@@ -14,7 +14,21 @@ def modes(
     vehicle: str = typer.Argument(..., help="A shipped vehicle name or a vehicle file path."),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON list instead of a table."),
 ) -> None:
-    """Print the modes of a vehicle: frequency, damping ratio and a label per mode."""
+    """Print the modes of a vehicle: frequency, damping ratio and a label per mode.
+    \f
+
+    Parameters
+    ----------
+    vehicle : str
+        VEHICLE: a shipped vehicle name or a vehicle file path.
+    as_json : bool
+        ``--json``: print a JSON list instead of the table.
+
+    Raises
+    ------
+    InputError
+        An unknown vehicle or an invalid vehicle file.
+    """
     from railride.model.assembly import assemble
     from railride.model.modes import modes as compute
     from railride.vehicles import load
@@ -43,7 +57,18 @@ def modes(
 def lateral_note(description) -> str | None:
     """What a model without lateral coordinates does with lateral spring components: left
     out (roll on the vertical springs alone), or acting with the lateral motion held at zero
-    (a constraint that raises roll). None for a model with lateral coordinates."""
+    (a constraint that raises roll). None for a model with lateral coordinates.
+
+    Parameters
+    ----------
+    description : VehicleDescription
+        The vehicle as its file describes it.
+
+    Returns
+    -------
+    str or None
+        The note to print under the table, or None.
+    """
     if any("y" in body.dofs for body in description.bodies):
         return None
     held = [e.name for e in description.elements if abs(float(e.direction[1])) > 0.0]

@@ -47,7 +47,45 @@ def motion(
         None, "--key", help="Live: shared key file (docs/security.md); default: no authentication."
     ),
 ) -> None:
-    """Motion base: live node, offline replay, or workspace report."""
+    """Motion base: live node, offline replay, or workspace report.
+    \f
+
+    Parameters
+    ----------
+    platform : str
+        ``--platform``: platform file or shipped name.
+    washout : str
+        ``--washout``: washout file or shipped name.
+    replay : Path or None
+        ``--replay``: a ``railride run`` output folder (curving) to replay offline.
+    workspace : bool
+        ``--workspace``: report the platform's workspace.
+    out : Path or None
+        ``--out``: folder for the replay or workspace results.
+    strategy : str or None
+        ``--strategy``: replay the run's tilt strategy of this name (default the
+        scenario's own).
+    bind : str
+        ``--bind``: live, the ``HOST:PORT`` this node receives vehicle state on.
+    listen : str or None
+        ``--listen``: the old, hidden name of ``--bind``.
+    send : str
+        ``--send``: live, the actuator controller's ``HOST:PORT``.
+    status : str
+        ``--status``: live, the ``HOST:PORT`` for MOTION_STATUS.
+    duration : float or None
+        ``--duration``: live, park after this many seconds (s); default on Ctrl-C or
+        SIGTERM.
+    quiet : bool
+        ``--quiet``: print nothing but errors.
+    key : Path or None
+        ``--key``: live, the shared key file; default no authentication.
+
+    Raises
+    ------
+    InputError
+        An unknown platform, washout or strategy, a bad run folder or address.
+    """
     from railride.motion.platform import load_platform
 
     plat = load_platform(platform)

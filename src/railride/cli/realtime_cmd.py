@@ -86,7 +86,46 @@ def sim(
     key_file: Path = KEY,
     autostart: bool = AUTOSTART,
 ) -> None:
-    """The dynamics server: the tilting car and the line in real time."""
+    """The dynamics server: the tilting car and the line in real time.
+    \f
+
+    Parameters
+    ----------
+    scenario : Path or None
+        SCENARIO: curving scenario TOML (default: TTX on the Jungang line).
+    bind : str
+        ``--bind``: the ``HOST:PORT`` this node receives on.
+    tcu : list of str
+        ``--tcu``: TCU ``HOST:PORT`` (repeatable).
+    to : list of str
+        ``--to``: subscriber ``HOST:PORT`` for vehicle state, preview and status
+        (repeatable).
+    internal_tcu : bool
+        ``--internal-tcu``: run the reference TCU inside this process.
+    rate : float
+        ``--rate``: physics step rate (Hz).
+    state_rate : float
+        ``--state-rate``: VEHICLE_STATE rate (Hz).
+    sensor_rate : float
+        ``--sensor-rate``: TCU_SENSOR rate (Hz).
+    timeout : float
+        ``--timeout``: tilt command timeout (s).
+    speed : float or None
+        ``--speed``: start speed (km/h); default the scenario's.
+    rt_priority : bool
+        ``--rt-priority/--no-rt-priority``: real-time scheduling when permitted.
+    duration : float or None
+        ``--duration``: stop after this many seconds (s); default until Ctrl-C.
+    key_file : Path or None
+        ``--key``: shared key file; default no authentication.
+    autostart : bool
+        ``--autostart``: drive off at once instead of waiting for the operator's start.
+
+    Raises
+    ------
+    InputError
+        A bad scenario, address, rate or key file.
+    """
     for key, value in (
         ("--rate", rate),
         ("--state-rate", state_rate),
@@ -127,7 +166,21 @@ def operator(
 ) -> None:
     """Send one run command to a dynamics server (OPERATOR_COMMAND; docs/protocol.md, the
     run state). One that does not apply in its state is refused there, with the reason in
-    its log; the run state is in every VEHICLE_STATE it sends."""
+    its log; the run state is in every VEHICLE_STATE it sends.
+    \f
+
+    Parameters
+    ----------
+    action : str
+        ACTION: ``start``, ``pause``, ``resume``, ``stop`` or ``reset``.
+    sim : str
+        ``--sim``: the dynamics server's ``HOST:PORT``.
+
+    Raises
+    ------
+    InputError
+        An unknown action or a bad address.
+    """
     from railride.gui.commands import ACTIONS
     from railride.realtime.protocol import OperatorCommand
 
@@ -157,7 +210,33 @@ def tcu_command(
     duration: float = DURATION,
     key_file: Path = KEY,
 ) -> None:
-    """The reference tilt control unit, behind the protocol."""
+    """The reference tilt control unit, behind the protocol.
+    \f
+
+    Parameters
+    ----------
+    scenario : Path or None
+        SCENARIO: curving scenario TOML (default: TTX on the Jungang line).
+    bind : str
+        ``--bind``: the ``HOST:PORT`` this node receives on.
+    sim : str
+        ``--sim``: the dynamics server's ``HOST:PORT``.
+    monitor : list of str
+        ``--monitor``: also send commands and status to this ``HOST:PORT`` (repeatable).
+    sensor_rate : float
+        ``--sensor-rate``: rate of the sensor packets it is sent (Hz).
+    rt_priority : bool
+        ``--rt-priority/--no-rt-priority``: real-time scheduling when permitted.
+    duration : float or None
+        ``--duration``: stop after this many seconds (s); default until Ctrl-C.
+    key_file : Path or None
+        ``--key``: shared key file; default no authentication.
+
+    Raises
+    ------
+    InputError
+        A bad scenario, address or key file.
+    """
     _positive(sensor_rate, "--sensor-rate")
     if duration is not None:
         _positive(duration, "--duration")
@@ -232,7 +311,42 @@ def simulator(
 
     Each runs in its own process and session; Ctrl-C or SIGTERM (or the end of
     ``--duration``, which bounds the dynamics server) stops them all (with SIGTERM).
-    Scenario changes made in the GUI restart the processes on the new scenario."""
+    Scenario changes made in the GUI restart the processes on the new scenario.
+    \f
+
+    Parameters
+    ----------
+    scenario : Path or None
+        SCENARIO: curving scenario TOML (default: TTX on the Jungang line).
+    base_port : int
+        ``--base-port``: the UDP ports sim, TCU, motion, view, actuators and GUI gateway
+        are base + 0 … 5.
+    key_file : Path or None
+        ``--key``: shared key file; default no authentication.
+    record : Path or None
+        ``--record``: record the view port's traffic to this capture file.
+    gui : bool
+        ``--gui/--no-gui``: serve the operator GUI and the 3D view.
+    http : str
+        ``--http``: the HTTP ``HOST:PORT`` of the GUI (port 0 picks a free one).
+    token_file : Path or None
+        ``--token-file``: the file holding the access token every request must carry.
+    allow_dir : list of Path
+        ``--allow-dir``: folders whose line and vehicle files the GUI may load.
+    duration : float or None
+        ``--duration``: stop after this many seconds (s); default until Ctrl-C.
+    autostart : bool
+        ``--autostart``: drive off at once instead of waiting for the operator's start.
+    output : Path
+        ``--output``: folder for the GUI's recordings and run reports.
+    dome_file : Path or None
+        ``--dome``: dome calibration file of the dome pages; default the shipped one.
+
+    Raises
+    ------
+    InputError
+        A bad scenario, port, address, token file, folder or dome calibration.
+    """
     if not 1024 <= base_port <= 65530:
         raise InputError(f"must be in 1024…65530, got {base_port}", key="--base-port")
     if duration is not None:

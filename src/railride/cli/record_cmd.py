@@ -22,7 +22,23 @@ def record_command(
     bind: str = typer.Option(f"127.0.0.1:{VIEW_PORT}", help="Address to receive on."),
     duration: float = DURATION,
 ) -> None:
-    """Record the protocol traffic arriving at an address."""
+    """Record the protocol traffic arriving at an address.
+    \f
+
+    Parameters
+    ----------
+    capture : Path
+        CAPTURE: the capture file to write.
+    bind : str
+        ``--bind``: the ``HOST:PORT`` to receive on.
+    duration : float or None
+        ``--duration``: stop after this many seconds (s); default until Ctrl-C.
+
+    Raises
+    ------
+    InputError
+        A bad address or an unwritable capture file.
+    """
     if duration is not None and not duration > 0:
         raise InputError(f"must be > 0, got {duration}", key="--duration")
     count = record(capture, parse_address(bind), duration)
@@ -38,7 +54,25 @@ def replay_command(
     ),
     speed: float = typer.Option(None, "--speed", hidden=True, help="Old name of --pace."),
 ) -> None:
-    """Replay a capture to subscribers at the original pace or faster."""
+    """Replay a capture to subscribers at the original pace or faster.
+    \f
+
+    Parameters
+    ----------
+    capture : Path
+        CAPTURE: a capture file written by ``railride record``.
+    to : list of str
+        ``--to``: subscriber ``HOST:PORT`` (repeatable).
+    pace : float
+        ``--pace``: 1 the original pace, 2 twice as fast, 0 as fast as possible.
+    speed : float or None
+        ``--speed``: the old, hidden name of ``--pace``.
+
+    Raises
+    ------
+    InputError
+        An unreadable capture, a bad address or pace.
+    """
     sent = replay(capture, [parse_address(a) for a in to], pace if speed is None else speed)
     typer.echo(f"replay: {sent} datagrams sent", err=True)
 
@@ -47,7 +81,19 @@ def replay_command(
 def decode_command(
     capture: Path = typer.Argument(..., help="Capture file (railride record)."),
 ) -> None:
-    """Print a capture readably, one datagram a line."""
+    """Print a capture readably, one datagram a line.
+    \f
+
+    Parameters
+    ----------
+    capture : Path
+        CAPTURE: a capture file written by ``railride record``.
+
+    Raises
+    ------
+    InputError
+        An unreadable capture file.
+    """
     for line in decode_lines(capture):
         typer.echo(line)
 
@@ -78,7 +124,36 @@ def relay_command(
     """Forward UDP datagrams with delay, jitter, loss, duplication and reordering: netem in
     user space (docs/protocol.md, Impaired links). SIGUSR1 cuts every route (all arrivals
     dropped) and restores it; Ctrl-C or SIGTERM sends what is queued and prints the
-    summary with what it did and what the receivers will count."""
+    summary with what it did and what the receivers will count.
+    \f
+
+    Parameters
+    ----------
+    route : list of str
+        ``--route``: ``LISTEN=TARGET``, forward what arrives at LISTEN to TARGET
+        (repeatable).
+    delay : float
+        ``--delay``: delay added to every datagram (ms).
+    jitter : float
+        ``--jitter``: uniform ± jitter on the delay (ms).
+    loss : float
+        ``--loss``: share of datagrams dropped (%).
+    duplicate : float
+        ``--duplicate``: share of datagrams sent twice (%).
+    reorder : float
+        ``--reorder``: share of datagrams held back ``--hold`` more (%).
+    hold : float
+        ``--hold``: extra delay of a reordered datagram (ms).
+    seed : int
+        ``--seed``: seed of the random draws.
+    duration : float or None
+        ``--duration``: stop after this many seconds (s); default until Ctrl-C.
+
+    Raises
+    ------
+    InputError
+        A bad route or address, a share outside 0–100 %, or a negative delay.
+    """
     import json
     import signal
     import time

@@ -24,7 +24,25 @@ def run(
     ),
     quiet: bool = typer.Option(False, "--quiet", help="Print no progress and no table."),
 ) -> None:
-    """Run a scenario: writes summary.json, timeseries.nc and PNG plots into OUT."""
+    """Run a scenario: writes summary.json, timeseries.nc and PNG plots into OUT.
+    \f
+
+    Parameters
+    ----------
+    scenario : Path
+        SCENARIO: the scenario file (TOML).
+    out : Path
+        ``--out``: the output folder, replaced if railride wrote it.
+    force : bool
+        ``--force``: replace OUT even if railride did not write it.
+    quiet : bool
+        ``--quiet``: print no progress and no table.
+
+    Raises
+    ------
+    InputError
+        An invalid scenario file, or an OUT that holds other files (without ``--force``).
+    """
     from railride.files import check_output, read_toml
 
     kind = read_toml(scenario).get("kind")

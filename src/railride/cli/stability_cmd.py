@@ -18,7 +18,29 @@ MAX_SPEED_KMH = 800.0
 
 
 def parse_speeds(text: str) -> np.ndarray:
-    """'FROM:TO:STEP' or 'A,B,C' in km/h → speeds in m/s (increasing, positive)."""
+    """'FROM:TO:STEP' or 'A,B,C' in km/h → speeds in m/s (increasing, positive).
+
+    Parameters
+    ----------
+    text : str
+        ``FROM:TO:STEP`` or ``A,B,C``, in km/h.
+
+    Returns
+    -------
+    numpy.ndarray
+        The speeds (m/s), shape (n,), increasing and positive.
+
+    Raises
+    ------
+    InputError
+        Text of neither form, fewer than 2 or more than MAX_SPEEDS speeds, a speed outside
+        5 km/h to MAX_SPEED_KMH, or speeds not increasing.
+
+    Examples
+    --------
+    >>> parse_speeds("36:108:36") * 3.6
+    array([ 36.,  72., 108.])
+    """
     try:
         if ":" in text:
             lo, hi, step = (float(v) for v in text.split(":"))
@@ -53,7 +75,33 @@ def stability(
 ) -> None:
     """Eigenvalues against speed (the least-damped mode, linear critical speed, hunting
     frequency) and, by a speed ramp-down on straight track from a hunting limit cycle,
-    the nonlinear critical speed."""
+    the nonlinear critical speed.
+    \f
+
+    Parameters
+    ----------
+    vehicle : str
+        VEHICLE: a shipped full vehicle (``manchester-v1``) or a vehicle file.
+    speeds : str
+        ``--speeds``: the speeds (km/h) of the eigenvalue sweep, ``FROM:TO:STEP`` or
+        ``A,B,C``.
+    ramp : bool
+        ``--ramp/--no-ramp``: also find the nonlinear critical speed by a ramp-down.
+    deceleration : float
+        ``--deceleration``: ramp-down deceleration (m/s²).
+    as_json : bool
+        ``--json``: print the summary as JSON.
+    out : Path or None
+        ``--out``: folder for summary.json, the CSV tables and PNG plots.
+    force : bool
+        ``--force``: replace an ``--out`` folder railride did not write.
+
+    Raises
+    ------
+    InputError
+        Bad speeds or deceleration, an unknown vehicle, or an ``--out`` folder that holds
+        other files (without ``--force``).
+    """
     from railride.multibody.analysis import report
     from railride.multibody.analysis.linear import stability as linear_stability
     from railride.multibody.analysis.ramp import ramp_down

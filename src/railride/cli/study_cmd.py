@@ -36,7 +36,33 @@ def study(
     quiet: bool = typer.Option(False, "--quiet", help="Print no progress and no summary."),
 ) -> None:
     """Run every case of a study: OUT/results.parquet (parameters and metrics per case),
-    plots, part files per task; finished cases are skipped on a rerun."""
+    plots, part files per task; finished cases are skipped on a rerun.
+    \f
+
+    Parameters
+    ----------
+    file : Path
+        FILE: the study file (TOML).
+    out : Path
+        ``--out``: the output folder; a rerun resumes in it.
+    force : bool
+        ``--force``: write into OUT even if railride did not write it.
+    scheduler : str or None
+        ``--scheduler``: address of a running Dask scheduler (``tcp://host:8786``); default
+        a LocalCluster.
+    workers : int or None
+        ``--workers``: LocalCluster workers (≥ 1; default one per core).
+    timeseries : bool
+        ``--timeseries``: also write each case's records to ``OUT/timeseries/<case>.nc``.
+    quiet : bool
+        ``--quiet``: print no progress and no summary.
+
+    Raises
+    ------
+    InputError
+        An invalid study file, or an OUT that holds files railride did not write (without
+        ``--force``).
+    """
     from railride.errors import InputError
     from railride.files import check_output
     from railride.studies import execute, plan

@@ -137,7 +137,35 @@ def track(
     seed: int = typer.Option(0, help="Random seed of the irregularities."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """Curves, lengths, cant, equilibrium speed, cant deficiency and maximum speed of a line."""
+    """Curves, lengths, cant, equilibrium speed, cant deficiency and maximum speed of a line.
+    \f
+
+    Parameters
+    ----------
+    line : str
+        LINE: a shipped line (e.g. ``jungang``) or a file (TOML or railML).
+    speed : float or None
+        ``--speed``: speed (km/h) for the cant deficiency; default the line speed.
+    cant_deficiency_limit : float
+        ``--cant-deficiency-limit``: cant-deficiency limit (mm) that sets the maximum speed.
+    plot : Path or None
+        ``--plot``: folder for the PNG plots, replaced if railride wrote it.
+    force : bool
+        ``--force``: replace the ``--plot`` folder even if railride did not write it.
+    irregularity : str or None
+        ``--irregularity``: synthesise irregularities, ``fra:1`` … ``fra:6``,
+        ``german:low`` or ``german:high``.
+    seed : int
+        ``--seed``: random seed of the irregularities.
+    as_json : bool
+        ``--json``: print JSON instead of the table.
+
+    Raises
+    ------
+    InputError
+        An unknown or invalid line, a bad speed or irregularity, or a ``--plot`` folder
+        railride did not write (without ``--force``).
+    """
     ln = resolve_line(line)
     if plot is not None:
         check_output(
