@@ -23,6 +23,7 @@ PACKAGES = (
     "fmu",
     "analysis",
     "cli",
+    "gui",
 )
 
 

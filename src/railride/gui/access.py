@@ -42,7 +42,26 @@ class MessageError(ValueError):
 
 
 def clip(text: str, limit: int = LOG_LINE) -> str:
-    """``text`` cut to ``limit`` characters, saying how long it was."""
+    """``text`` cut to ``limit`` characters, saying how long it was.
+
+    Parameters
+    ----------
+    text : str
+        The text, e.g. a message a browser sent.
+    limit : int, optional
+        Characters kept (default `LOG_LINE`).
+
+    Returns
+    -------
+    str
+        ``text`` itself when short enough, else its first ``limit`` characters and its
+        length.
+
+    Examples
+    --------
+    >>> clip("abcdef", 3)
+    'abc… (6 characters)'
+    """
     if len(text) <= limit:
         return text
     return f"{text[:limit]}… ({len(text)} characters)"
@@ -50,7 +69,25 @@ def clip(text: str, limit: int = LOG_LINE) -> str:
 
 def depth(text: str, limit: int = MAX_DEPTH) -> int:
     """Nesting depth of the arrays and objects of JSON ``text`` (brackets inside strings
-    not counted), scanning no further than the first level past ``limit``."""
+    not counted), scanning no further than the first level past ``limit``.
+
+    Parameters
+    ----------
+    text : str
+        JSON text.
+    limit : int, optional
+        Depth past which the scan stops (default `MAX_DEPTH`).
+
+    Returns
+    -------
+    int
+        The deepest nesting found: 0 for a scalar; at most ``limit + 1``.
+
+    Examples
+    --------
+    >>> depth('{"a": [1, "]]"]}')
+    2
+    """
     deepest = level = 0
     in_string = escaped = False
     for char in text:
@@ -75,7 +112,24 @@ def depth(text: str, limit: int = MAX_DEPTH) -> int:
 
 def parse_message(text) -> dict:
     """A browser's WebSocket message as a dict; `MessageError` if it is nested deeper than
-    `MAX_DEPTH` or is not a JSON object (never a RecursionError)."""
+    `MAX_DEPTH` or is not a JSON object (never a RecursionError).
+
+    Parameters
+    ----------
+    text : str or bytes
+        The WebSocket message as received (bytes for a binary frame).
+
+    Returns
+    -------
+    dict
+        The JSON object.
+
+    Raises
+    ------
+    MessageError
+        A binary frame, JSON nested deeper than `MAX_DEPTH`, or text that is not a JSON
+        object.
+    """
     if isinstance(text, bytes):
         raise MessageError("message: expected a text frame with a JSON object")
     if depth(text) > MAX_DEPTH:
@@ -90,6 +144,23 @@ def parse_message(text) -> dict:
 
 
 def is_loopback(host: str) -> bool:
+    """Whether ``host`` is a loopback address or ``localhost``.
+
+    Parameters
+    ----------
+    host : str
+        An IP address or host name.
+
+    Returns
+    -------
+    bool
+        True for 127.0.0.0/8, ::1 and ``localhost``.
+
+    Examples
+    --------
+    >>> is_loopback("127.0.0.2"), is_loopback("0.0.0.0")
+    (True, False)
+    """
     try:
         return ipaddress.ip_address(host).is_loopback
     except ValueError:
@@ -105,7 +176,24 @@ def _ip(name: str) -> bool:
 
 
 def read_token(path: Path) -> str:
-    """The access token in file ``path`` (surrounding white space stripped)."""
+    """The access token in file ``path`` (surrounding white space stripped).
+
+    Parameters
+    ----------
+    path : Path
+        The token file (``--token-file``).
+
+    Returns
+    -------
+    str
+        The token.
+
+    Raises
+    ------
+    InputError
+        A file that cannot be read, or does not hold one token of at least `MIN_TOKEN`
+        characters without spaces (key ``--token-file``).
+    """
     try:
         token = Path(path).read_text().strip()
     except (OSError, UnicodeDecodeError) as exc:
@@ -121,12 +209,31 @@ def read_token(path: Path) -> str:
 
 
 def new_token() -> str:
+    """A new random access token: `TOKEN_BYTES` random bytes, URL-safe (32 characters).
+
+    Returns
+    -------
+    str
+        The token.
+    """
     return secrets.token_urlsafe(TOKEN_BYTES)
 
 
 @dataclass(frozen=True)
 class Access:
-    """The checks for a server bound on ``host``:``port``; ``token`` None: none needed."""
+    """The checks for a server bound on ``host``:``port``; ``token`` None: none needed.
+
+    Attributes
+    ----------
+    host : str
+        The address the server is bound on (a wildcard ``0.0.0.0`` or ``::`` too).
+    port : int
+        Its TCP port.
+    token : str or None
+        The token every request must carry, or None.
+    generated : bool
+        Whether the token was made here (then printed in the address), not read from a file.
+    """
 
     host: str
     port: int
@@ -136,7 +243,22 @@ class Access:
     @classmethod
     def for_bind(cls, host: str, port: int, token: str | None = None) -> Access:
         """Loopback needs no token unless one is given; anything else gets ``token`` or a
-        new random one."""
+        new random one.
+
+        Parameters
+        ----------
+        host : str
+            The address the server is bound on.
+        port : int
+            Its TCP port.
+        token : str or None, optional
+            A token read from a file.
+
+        Returns
+        -------
+        Access
+            The checks.
+        """
         if token is None and not is_loopback(host):
             return cls(host, port, new_token(), generated=True)
         return cls(host, port, token)
@@ -146,7 +268,18 @@ class Access:
         return f"railride_token_{self.port}"
 
     def names(self, name: str) -> bool:
-        """Whether host name ``name`` (from Host or Origin) addresses this server."""
+        """Whether host name ``name`` (from Host or Origin) addresses this server.
+
+        Parameters
+        ----------
+        name : str
+            A host name or IP literal (brackets of an IPv6 literal allowed).
+
+        Returns
+        -------
+        bool
+            Whether it names this server.
+        """
         name = name.lower().strip("[]")
         bound = self.host.lower()
         if name == bound or (name == "localhost" and bound in ("127.0.0.1", "::1")):
@@ -165,7 +298,19 @@ class Access:
         return parts.hostname is not None and port == self.port and self.names(parts.hostname)
 
     def refusal(self, request) -> tuple[int, str] | None:
-        """(HTTP status, reason) if ``request`` must be refused, else None."""
+        """(HTTP status, reason) if ``request`` must be refused, else None.
+
+        Parameters
+        ----------
+        request : tornado.httputil.HTTPServerRequest
+            The request.
+
+        Returns
+        -------
+        tuple of (int, str) or None
+            403 for a Host or Origin that does not name this server, 401 without the token; None
+            for a request that passes.
+        """
         host = request.headers.get("Host", "")
         if not self._authority(host):
             return (
@@ -185,7 +330,18 @@ class Access:
         return None
 
     def presented(self, request) -> str | None:
-        """The token the request carries: query, Authorization header or cookie."""
+        """The token the request carries: query, Authorization header or cookie.
+
+        Parameters
+        ----------
+        request : tornado.httputil.HTTPServerRequest
+            The request.
+
+        Returns
+        -------
+        str or None
+            The token presented, or None.
+        """
         query = dict(parse_qsl(request.query)).get("token")
         if query is not None:
             return query
@@ -196,6 +352,18 @@ class Access:
         return None if cookie is None else cookie.value
 
     def authorised(self, request) -> bool:
+        """Whether ``request`` presents this server's token (compared in constant time).
+
+        Parameters
+        ----------
+        request : tornado.httputil.HTTPServerRequest
+            The request.
+
+        Returns
+        -------
+        bool
+            False too when no token is set.
+        """
         given, token = self.presented(request), self.token
         return (
             given is not None
@@ -205,7 +373,18 @@ class Access:
 
     def page_url(self, shown: str) -> str:
         """The address to print: with the token when it was made here (one from a file
-        the user has already)."""
+        the user has already).
+
+        Parameters
+        ----------
+        shown : str
+            The host to show (an IPv6 literal gets its brackets).
+
+        Returns
+        -------
+        str
+            ``http://HOST:PORT/``, with ``?token=`` when the token was generated.
+        """
         host = f"[{shown}]" if ":" in shown else shown
         return f"http://{host}:{self.port}/" + (f"?token={self.token}" if self.generated else "")
 
@@ -244,12 +423,36 @@ class _TokenCookie(tornado.web.RequestHandler):
 
 
 class Guard(tornado.routing.Router):
-    """``application`` behind the `Access` checks: every request passes them first."""
+    """``application`` behind the `Access` checks: every request passes them first.
+
+    Parameters
+    ----------
+    application : tornado.web.Application
+        The application guarded.
+    access : Access
+        The checks.
+    log : callable
+        Takes one line (str) saying what was refused.
+    """
 
     def __init__(self, application: tornado.web.Application, access: Access, log):
         self.application, self.access, self.log = application, access, log
 
     def find_handler(self, request, **kwargs):
+        """The handler of ``request``: a refusal, the token cookie's redirect, or the application's.
+
+        Parameters
+        ----------
+        request : tornado.httputil.HTTPServerRequest
+            The request.
+        **kwargs
+            Passed to the application's `find_handler`.
+
+        Returns
+        -------
+        tornado.web._HandlerDelegate
+            The delegate handling the request.
+        """
         refused = self.access.refusal(request)
         if refused is not None:
             return self.application.get_handler_delegate(

@@ -54,7 +54,22 @@ class AlarmLog:
         return entry
 
     def note(self, source: str, text: str, sim_time: float | None = None) -> dict:
-        """An event (severity info), acknowledged by nature."""
+        """An event (severity info), acknowledged by nature.
+
+        Parameters
+        ----------
+        source : str
+            Who reports it (``dynamics``, ``gateway``).
+        text : str
+            What happened.
+        sim_time : float or None, optional
+            Simulation time (s) of the event, None if no run.
+
+        Returns
+        -------
+        dict
+            The entry added (with its ``id``).
+        """
         return self._add(
             {
                 "severity": "info",
@@ -69,7 +84,21 @@ class AlarmLog:
 
     def update(self, conditions: dict[str, tuple], sim_time: float | None) -> list[dict]:
         """Raise the conditions that are new, clear those gone; ``conditions``: key →
-        (severity, source, text, threshold). The entries changed."""
+        (severity, source, text, threshold). The entries changed.
+
+        Parameters
+        ----------
+        conditions : dict of str to tuple
+            The conditions holding now, key → (severity, source, text, threshold), as
+            `Checks.evaluate` returns them.
+        sim_time : float or None
+            Simulation time (s) now, None if no run.
+
+        Returns
+        -------
+        list of dict
+            The entries raised or cleared.
+        """
         changed = []
         for key, (severity, source, text, threshold) in conditions.items():
             if key not in self.active:
@@ -96,7 +125,23 @@ class AlarmLog:
 
     def acknowledge(self, ident) -> list[dict]:
         """Acknowledge entry ``ident`` ("all": every one); the entries changed.
-        `KeyError` for an unknown id."""
+        `KeyError` for an unknown id.
+
+        Parameters
+        ----------
+        ident : int or str
+            An entry's id, or ``"all"``.
+
+        Returns
+        -------
+        list of dict
+            The entries acknowledged.
+
+        Raises
+        ------
+        KeyError
+            An unknown id.
+        """
         if ident == "all":
             chosen = [e for e in self.entries.values() if not e["acked"]]
         else:
@@ -124,7 +169,19 @@ def _reversals(values: list[float], threshold: float) -> int:
 
 def oscillation(samples: list[dict]) -> int:
     """Reversals of the mean bolster angle by more than `OSCILLATION_DEG` over the
-    samples of the last `OSCILLATION_WINDOW` s."""
+    samples of the last `OSCILLATION_WINDOW` s.
+
+    Parameters
+    ----------
+    samples : list of dict
+        The recent samples, oldest first, each with ``t`` (simulation time, s) and
+        ``bolster`` (mean bolster tilt angle, rad).
+
+    Returns
+    -------
+    int
+        The number of reversals; 0 without samples.
+    """
     if not samples:
         return 0
     end = samples[-1]["t"]
@@ -141,6 +198,25 @@ class Checks:
         self._heard = False
 
     def evaluate(self, status: dict, samples: list[dict], settings, now: float) -> dict[str, tuple]:
+        """The conditions holding now, for `AlarmLog.update`.
+
+        Parameters
+        ----------
+        status : dict
+            The gateway's status (`railride.gui.monitor.Monitor.status`): ``dynamics``,
+            ``tcu`` and ``motion`` entries.
+        samples : list of dict
+            The recent samples, oldest first (`oscillation`).
+        settings : railride.gui.commands.Settings
+            The run settings (tilt, external TCU, motion).
+        now : float
+            Monotonic time (s).
+
+        Returns
+        -------
+        dict of str to tuple
+            Condition key → (severity, source, text, threshold).
+        """
         d, tcu, motion = status["dynamics"], status["tcu"], status["motion"]
         out = {}
         self._heard |= d["alive"]

@@ -21,7 +21,17 @@ TOO_SLOW = 4008  # WebSocket close code: the browser did not keep up with the ev
 
 
 class Client:
-    """One browser: kind "gui" or "view"; `stream` and `event` queue frames (JSON text)."""
+    """One browser: kind "gui" or "view"; `stream` and `event` queue frames (JSON text).
+
+    Parameters
+    ----------
+    handler : tornado.websocket.WebSocketHandler
+        The browser's connection.
+    kind : str
+        ``"gui"`` or ``"view"``.
+    log : callable, optional
+        Takes one line (str) for the gateway's log.
+    """
 
     def __init__(self, handler, kind: str, log=lambda text: None):
         self.handler, self.kind, self.log = handler, kind, log
@@ -36,14 +46,28 @@ class Client:
         self.delay_ms: float | None = None
 
     def stream(self, kind: str, text: str) -> None:
-        """The newest frame of stream ``kind``; replaces one still waiting."""
+        """The newest frame of stream ``kind``; replaces one still waiting.
+
+        Parameters
+        ----------
+        kind : str
+            The stream (``sample``, ``status``).
+        text : str
+            The frame, JSON text.
+        """
         if kind in self.streams:
             self.skipped += 1
         self.streams[kind] = text
         self._pump()
 
     def event(self, text: str) -> None:
-        """A frame that must arrive; a browser too far behind is disconnected."""
+        """A frame that must arrive; a browser too far behind is disconnected.
+
+        Parameters
+        ----------
+        text : str
+            The frame, JSON text.
+        """
         if self.dropped_reason is not None:
             return
         if len(self.events) >= EVENT_QUEUE:

@@ -40,7 +40,15 @@ SCENARIO_FIELDS = ("line", "vehicle", "strategy", "motion")
 
 
 class CommandError(ValueError):
-    """A request the gateway refuses: ``field`` names what is wrong."""
+    """A request the gateway refuses: ``field`` names what is wrong.
+
+    Parameters
+    ----------
+    field : str
+        The field of the request that is wrong (``speed_kmh``, ``file``).
+    message : str
+        What is wrong and what was expected.
+    """
 
     def __init__(self, field: str, message: str):
         super().__init__(f"{field}: {message}")
@@ -50,7 +58,33 @@ class CommandError(ValueError):
 @dataclass(frozen=True)
 class Settings:
     """What the operator has chosen. Runtime settings go over the protocol; scenario
-    settings (line, vehicle, strategy, motion) need the processes restarted."""
+    settings (line, vehicle, strategy, motion) need the processes restarted.
+
+    Attributes
+    ----------
+    line : str
+        The line: a shipped name or a file path.
+    vehicle : str
+        The vehicle: a shipped name or a file path.
+    strategy : str
+        The tilt strategy (one of `railride.control.tilt.STRATEGIES`).
+    motion : bool
+        Whether the motion base runs.
+    compensation : float
+        Tilt compensation, the share of the non-compensated acceleration tilted out (0 … 1).
+    tilt : bool
+        Whether tilt is enabled.
+    external_tcu : bool
+        Whether the tilt commands come from the TCU process (else the server's own).
+    speed : float or None
+        Speed setpoint (m/s); None to follow the line's speed.
+    name : str
+        The scenario's name (shown).
+    irregularity : str
+        The track irregularity, ``"family level"`` or ``"none"`` (shown).
+    end_km : float or None
+        Where the run ends (km along the line); None at the end of the line.
+    """
 
     line: str
     vehicle: str
@@ -72,7 +106,18 @@ def scenario_choices(folders: list[Path]) -> dict[str, Path]:
     """The curving scenarios the operator may load, by label (``folder/name.toml``): the
     shipped examples and the TOML files in ``folders``. Scenarios on wheel–rail contact
     (``contact = "wheel-rail"``) are for ``railride run`` and not offered: the real-time car
-    follows the track."""
+    follows the track.
+
+    Parameters
+    ----------
+    folders : list of Path
+        The allowed folders (``--allow-dir``) besides the shipped examples.
+
+    Returns
+    -------
+    dict of str to Path
+        Label → resolved scenario file, a folder's files in name order.
+    """
     from railride.files import read_toml
 
     choices = {}
@@ -89,7 +134,27 @@ def scenario_choices(folders: list[Path]) -> dict[str, Path]:
 
 def load_choice(label, choices: dict[str, Path], motion: bool):
     """(settings, scenario, its folder, its file) of the scenario ``label`` names;
-    `CommandError` naming ``file`` if it is not listed or does not load."""
+    `CommandError` naming ``file`` if it is not listed or does not load.
+
+    Parameters
+    ----------
+    label : str
+        The label, as `scenario_choices` makes it.
+    choices : dict of str to Path
+        The scenarios offered (`scenario_choices`).
+    motion : bool
+        Whether the motion base runs.
+
+    Returns
+    -------
+    tuple
+        (`Settings`, `CurvingScenario`, its folder (Path), its file (Path)).
+
+    Raises
+    ------
+    CommandError
+        A label not offered, or a scenario that does not load (field ``file``).
+    """
     from railride.scenario.curving import load_scenario
     from railride.vehicles import resolve
 
@@ -113,7 +178,22 @@ def load_choice(label, choices: dict[str, Path], motion: bool):
 
 def scenario_settings(scenario, vehicle: str, motion: bool) -> Settings:
     """The operator's settings at the start of ``scenario`` (a `CurvingScenario`; its
-    vehicle resolved to ``vehicle``, a shipped name or a path)."""
+    vehicle resolved to ``vehicle``, a shipped name or a path).
+
+    Parameters
+    ----------
+    scenario : railride.scenario.curving.CurvingScenario
+        The scenario.
+    vehicle : str
+        Its vehicle, a shipped name or a resolved path.
+    motion : bool
+        Whether the motion base runs.
+
+    Returns
+    -------
+    Settings
+        Tilt on, the external TCU, the line's speed.
+    """
     irr = scenario.irregularity
     return Settings(
         line=scenario.line,
@@ -147,7 +227,20 @@ def _number(value, field: str) -> float:
 
 def only(message: dict, allowed: tuple) -> None:
     """`CommandError` naming the first field of ``message`` not in ``allowed`` (besides
-    ``type`` and the request ``id``)."""
+    ``type`` and the request ``id``).
+
+    Parameters
+    ----------
+    message : dict
+        The browser's request.
+    allowed : tuple of str
+        The fields it may carry.
+
+    Raises
+    ------
+    CommandError
+        A field not allowed, naming it.
+    """
     extra = sorted(set(message) - set(allowed) - {"type", "id"})
     if extra:
         raise CommandError(extra[0], f"unknown field; expected one of {', '.join(allowed)}")
@@ -155,7 +248,25 @@ def only(message: dict, allowed: tuple) -> None:
 
 def run_command(message: dict, state: RunState | None) -> OperatorCommand:
     """START, PAUSE, RESUME, STOP or RESET, if it applies in the run's ``state`` (None:
-    the dynamics server is not heard)."""
+    the dynamics server is not heard).
+
+    Parameters
+    ----------
+    message : dict
+        ``{"type": "run", "action": ...}``.
+    state : RunState or None
+        The run's state as last heard.
+
+    Returns
+    -------
+    OperatorCommand
+        The command to send.
+
+    Raises
+    ------
+    CommandError
+        An unknown field or action, no server heard, or an action the state refuses.
+    """
     only(message, ("action",))
     action = message.get("action")
     if action not in ACTIONS:
@@ -171,7 +282,13 @@ def run_command(message: dict, state: RunState | None) -> OperatorCommand:
 
 def run_table() -> dict:
     """For each run state, each action's refusal reason (None: it applies), for the
-    buttons of the GUI."""
+    buttons of the GUI.
+
+    Returns
+    -------
+    dict of str to dict
+        Run state name → action name → refusal reason (str) or None.
+    """
     table: dict[str, dict[str, str | None]] = {}
     for state in RUN_STATES:
         table[state.name] = {}
@@ -186,7 +303,27 @@ def run_table() -> dict:
 
 def apply_set(settings: Settings, message: dict, speed_max: float | None) -> Settings:
     """The settings with the runtime fields of ``message`` applied; ``speed_max`` (m/s)
-    is the line's limit (None: the line has none)."""
+    is the line's limit (None: the line has none).
+
+    Parameters
+    ----------
+    settings : Settings
+        The current settings.
+    message : dict
+        The ``set`` request (the module's docstring): ``speed_kmh`` in km/h.
+    speed_max : float or None
+        The line's speed limit (m/s), or None.
+
+    Returns
+    -------
+    Settings
+        The new settings.
+
+    Raises
+    ------
+    CommandError
+        A field of the wrong type or out of range, naming it.
+    """
     changes: dict[str, Any] = {}
     if "speed_kmh" in message:
         v = _number(message["speed_kmh"], "speed_kmh")
@@ -216,7 +353,20 @@ def apply_set(settings: Settings, message: dict, speed_max: float | None) -> Set
 
 
 def set_command(settings: Settings, message: dict) -> OperatorCommand:
-    """The OPERATOR_COMMAND that applies the runtime fields present in ``message``."""
+    """The OPERATOR_COMMAND that applies the runtime fields present in ``message``.
+
+    Parameters
+    ----------
+    settings : Settings
+        The settings after `apply_set`.
+    message : dict
+        The ``set`` request: its fields choose the `Set` bits.
+
+    Returns
+    -------
+    OperatorCommand
+        The command to send.
+    """
     bits = 0
     if "speed_kmh" in message or "line_speed" in message:
         bits |= Set.LINE_SPEED if settings.speed is None else Set.SPEED
@@ -230,7 +380,20 @@ def set_command(settings: Settings, message: dict) -> OperatorCommand:
 
 
 def settings_command(settings: Settings, bits: int | None = None) -> OperatorCommand:
-    """An OPERATOR_COMMAND carrying ``settings`` (all runtime fields unless ``bits``)."""
+    """An OPERATOR_COMMAND carrying ``settings`` (all runtime fields unless ``bits``).
+
+    Parameters
+    ----------
+    settings : Settings
+        The settings to send.
+    bits : int or None, optional
+        The `Set` bits of the fields to apply; None for every runtime field.
+
+    Returns
+    -------
+    OperatorCommand
+        The command, action NONE.
+    """
     if bits is None:
         bits = (
             Set.TILT
@@ -250,7 +413,20 @@ def settings_command(settings: Settings, bits: int | None = None) -> OperatorCom
 
 def allowed_folders(base: Path | None, folders=()) -> tuple[Path, ...]:
     """The folders whose files a browser may name: ``base`` (the scenario file's) and
-    ``folders``, resolved."""
+    ``folders``, resolved.
+
+    Parameters
+    ----------
+    base : Path or None
+        The scenario file's folder, or None.
+    folders : iterable of Path, optional
+        The ``--allow-dir`` folders.
+
+    Returns
+    -------
+    tuple of Path
+        The folders, resolved.
+    """
     return tuple(Path(f).resolve() for f in ([base] if base is not None else []) + list(folders))
 
 
@@ -281,7 +457,27 @@ def _name_or_path(value, field: str, shipped: list[str], folders: tuple[Path, ..
 
 def apply_scenario(settings: Settings, message: dict, folders: tuple[Path, ...] = ()) -> Settings:
     """The settings with the scenario fields of ``message`` applied (checked: shipped
-    names or files in ``folders``, a known strategy)."""
+    names or files in ``folders``, a known strategy).
+
+    Parameters
+    ----------
+    settings : Settings
+        The current settings.
+    message : dict
+        The ``scenario`` request: ``line``, ``vehicle``, ``strategy``, ``motion``.
+    folders : tuple of Path, optional
+        The folders whose files the request may name (`allowed_folders`).
+
+    Returns
+    -------
+    Settings
+        The new settings (a changed line drops the scenario's end).
+
+    Raises
+    ------
+    CommandError
+        An unknown name or strategy, a file outside ``folders``, a non-bool ``motion``.
+    """
     changes: dict[str, Any] = {}
     if "line" in message:
         changes["line"] = _name_or_path(message["line"], "line", shipped_lines(), folders)

@@ -17,7 +17,25 @@ from railride.vehicles import load
 
 @dataclass
 class Context:
-    """What the pages need about the running scenario (built off the event loop)."""
+    """What the pages need about the running scenario (built off the event loop).
+
+    Attributes
+    ----------
+    line_json : str
+        The line's geometry for the pages, JSON text (`railride.gui.geometry.line_payload`).
+    vehicle : dict
+        The car's dimensions for the pages (`railride.gui.geometry.vehicle_payload`).
+    floor_gain : float
+        Quasi-static floor gain: the floor's lateral acceleration per unit of the
+        non-compensated acceleration a_t in the track plane (dimensionless).
+    speed_max : float or None
+        The line's speed limit (m/s), or None.
+    generation : int
+        Which scenario (counted up at each change) the context is of.
+    run_end : float
+        Where the run ends (m along the line): the scenario's ``end_km``, else the line's
+        end.
+    """
 
     line_json: str
     vehicle: dict
@@ -29,7 +47,26 @@ class Context:
 
 def build_context(settings: Settings, generation: int) -> Context:
     """Line geometry, car dimensions and quasi-static floor gain for ``settings``;
-    `CommandError` naming the field when the line or vehicle is not usable."""
+    `CommandError` naming the field when the line or vehicle is not usable.
+
+    Parameters
+    ----------
+    settings : Settings
+        The operator's settings (line and vehicle).
+    generation : int
+        The scenario's generation number.
+
+    Returns
+    -------
+    Context
+        The context.
+
+    Raises
+    ------
+    CommandError
+        A line or vehicle that does not load, or a vehicle not of layout
+        ``tilting-lateral`` (fields ``line``, ``vehicle``).
+    """
     try:
         line = resolve_line(settings.line)
     except InputError as exc:

@@ -60,7 +60,24 @@ def _value(v):
 
 
 def samples_csv(history: list[dict]) -> str:
-    """The live buffer: one row per plot sample, a header row of ``name [unit]``."""
+    """The live buffer: one row per plot sample, a header row of ``name [unit]``.
+
+    Parameters
+    ----------
+    history : list of dict
+        The plot samples, oldest first, keyed as `SAMPLE_COLUMNS` (SI units, a missing or
+        non-finite value left empty).
+
+    Returns
+    -------
+    str
+        CSV text.
+
+    Examples
+    --------
+    >>> print(samples_csv([{"t": 0.5, "v": 20.0}]).splitlines()[1][:12])
+    0.5,,,20.0,,
+    """
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow([f"{name} [{unit}]" for name, unit, _ in SAMPLE_COLUMNS.values()])
@@ -70,7 +87,18 @@ def samples_csv(history: list[dict]) -> str:
 
 
 def pct_csv(results: list[dict]) -> str:
-    """The P_CT table: one row per curve transition."""
+    """The P_CT table: one row per curve transition.
+
+    Parameters
+    ----------
+    results : list of dict
+        The P_CT results, keyed as `PCT_COLUMNS`.
+
+    Returns
+    -------
+    str
+        CSV text.
+    """
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow([f"{name} [{unit}]" if unit else name for name, unit in PCT_COLUMNS])
@@ -83,7 +111,29 @@ def write_report(
     out: Path, settings, run_state: str, history: list[dict], results: list[dict], log: list[dict]
 ) -> dict:
     """The run report into folder ``out`` (replaced only on success): summary.json,
-    timeseries.nc (the live buffer), speed-lateral.png; its summary."""
+    timeseries.nc (the live buffer), speed-lateral.png; its summary.
+
+    Parameters
+    ----------
+    out : Path
+        The report folder (written staged, `railride.files.staged_folder`).
+    settings : railride.gui.commands.Settings
+        The run's settings.
+    run_state : str
+        The run's state at the report (``STOPPED``, ``FINISHED``).
+    history : list of dict
+        The live buffer, as `samples_csv` takes it.
+    results : list of dict
+        The P_CT results, as `pct_csv` takes them.
+    log : list of dict
+        The alarm log's entries (`railride.gui.alarms.AlarmLog`).
+
+    Returns
+    -------
+    dict
+        The summary written to summary.json: largest speed (m/s), floor lateral
+        acceleration and Cc (m/s²), P_CT results, alarms and events.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -151,7 +201,13 @@ def write_report(
 
 class Outputs:
     """The folder the operator's recordings (``recordings/*.rrc``, the capture format of
-    `railride record`) and run reports (``reports/NAME-TIME-STATE/``) go to."""
+    `railride record`) and run reports (``reports/NAME-TIME-STATE/``) go to.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder (``--output``), made when first needed.
+    """
 
     def __init__(self, folder: Path):
         self.folder = Path(folder)
@@ -162,7 +218,18 @@ class Outputs:
         return time.strftime("%Y%m%d-%H%M%S")
 
     def start_recording(self, name: str) -> Path:
-        """Start writing every datagram the gateway receives (`tap`); the file."""
+        """Start writing every datagram the gateway receives (`tap`); the file.
+
+        Parameters
+        ----------
+        name : str
+            The scenario's name, the start of the file name (``run`` if empty).
+
+        Returns
+        -------
+        Path
+            ``recordings/NAME-YYYYmmdd-HHMMSS.rrc``.
+        """
         from railride.realtime.record import Recorder
 
         path = self.folder / "recordings" / f"{name or 'run'}-{self._stamp()}.rrc"
@@ -171,7 +238,20 @@ class Outputs:
         return path
 
     def stop_recording(self) -> tuple[Path, int]:
-        """Close the recording: its file and the datagrams in it."""
+        """Close the recording: its file and the datagrams in it.
+
+        Returns
+        -------
+        path : Path
+            The recording.
+        count : int
+            The datagrams in it.
+
+        Raises
+        ------
+        ValueError
+            No recording running.
+        """
         recorder, path = self.recorder, self.recording
         if recorder is None or path is None:
             raise ValueError("no recording is running")
@@ -180,12 +260,48 @@ class Outputs:
         return path, recorder.count
 
     def tap(self, data: bytes, source, t_recv_ns: int) -> None:
+        """Record one datagram the gateway received, if a recording runs.
+
+        Parameters
+        ----------
+        data : bytes
+            The datagram.
+        source : tuple of (str, int)
+            The sender's address.
+        t_recv_ns : int
+            Receive time (ns, monotonic clock).
+        """
         if self.recorder is not None:
             self.recorder(data, source, t_recv_ns)
 
     def report_folder(self, name: str, state: str) -> Path:
+        """The folder of a new run report, ``reports/NAME-YYYYmmdd-HHMMSS-STATE``.
+
+        Parameters
+        ----------
+        name : str
+            The scenario's name (``run`` if empty).
+        state : str
+            The run's state (``STOPPED``).
+
+        Returns
+        -------
+        Path
+            The folder (not yet made).
+        """
         return self.folder / "reports" / f"{name or 'run'}-{self._stamp()}-{state.lower()}"
 
     def relative(self, path: Path) -> str:
-        """``path`` as served under ``/files/``."""
+        """``path`` as served under ``/files/``.
+
+        Parameters
+        ----------
+        path : Path
+            A file inside the folder.
+
+        Returns
+        -------
+        str
+            Its path relative to the folder, with ``/``.
+        """
         return Path(path).relative_to(self.folder).as_posix()

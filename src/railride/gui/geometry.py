@@ -19,7 +19,19 @@ def _rounded(values: np.ndarray, digits: int) -> list:
 
 def transitions(line: Line) -> list[dict]:
     """Each curve's entry (BTC–BCC) and exit (ECC–ETC) transition: number, which, start
-    and end (m of s)."""
+    and end (m of s).
+
+    Parameters
+    ----------
+    line : railride.track.geometry.Line
+        The line.
+
+    Returns
+    -------
+    list of dict
+        ``curve`` (number from 1), ``which`` (``entry`` or ``exit``), ``start`` and ``end``
+        (m of s), in curve order; a curve without transition curves has none.
+    """
     out = []
     for number, c in enumerate(line.curves(), 1):
         if c.bcc > c.btc:
@@ -32,7 +44,19 @@ def transitions(line: Line) -> list[dict]:
 def line_payload(line: Line) -> dict:
     """The line sampled every `SPACING` m from s = 0 to its end: plan x, y (m), heading
     (rad), curvature (1/m), cant angle (rad), elevation (m), speed limit (m/s, null where
-    none), kilometre posts; the curves (posts in m of s) and transitions."""
+    none), kilometre posts; the curves (posts in m of s) and transitions.
+
+    Parameters
+    ----------
+    line : railride.track.geometry.Line
+        The line.
+
+    Returns
+    -------
+    dict
+        JSON-ready: the arrays (one value per point), ``speed_max`` (m/s or None),
+        ``curves`` and ``transitions`` (`transitions`).
+    """
     n = int(math.ceil(line.length / SPACING)) + 1
     s = np.minimum(np.arange(n) * SPACING, line.length)
     x, y = line.position(s)
@@ -73,7 +97,19 @@ def line_payload(line: Line) -> dict:
 
 def vehicle_payload(parameters) -> dict:
     """Car dimensions for the 3D model (m): length, bogie half spacing, wheelbase half,
-    car body centre-of-gravity height above rail, tilting or not."""
+    car body centre-of-gravity height above rail, tilting or not.
+
+    Parameters
+    ----------
+    parameters : railride.vehicles.tilting.TiltingVehicle
+        The vehicle's parameters (its ``geometry``).
+
+    Returns
+    -------
+    dict
+        ``length``, ``bogie_half_spacing``, ``wheelbase_half``, ``body_cg_height`` and
+        ``bogie_cg_height`` (m).
+    """
     g = parameters.geometry
     body_cg = g.bogie_cg_height + g.secondary_above_bogie_cg + g.car_cg_above_secondary
     return {

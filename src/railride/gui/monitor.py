@@ -50,9 +50,32 @@ class Rates:
         self._times: dict[str, collections.deque] = {}
 
     def hit(self, key: str, now: float) -> None:
+        """Count one message of ``key`` received at ``now``.
+
+        Parameters
+        ----------
+        key : str
+            What arrived (``state``, ``preview``).
+        now : float
+            Monotonic time (s).
+        """
         self._times.setdefault(key, collections.deque()).append(now)
 
     def rate(self, key: str, now: float) -> float:
+        """The rate of ``key`` over the last `RATE_WINDOW` s before ``now``.
+
+        Parameters
+        ----------
+        key : str
+            What arrived.
+        now : float
+            Monotonic time (s).
+
+        Returns
+        -------
+        float
+            Messages per second.
+        """
         q = self._times.get(key)
         if not q:
             return 0.0
@@ -69,6 +92,14 @@ class Losses:
         self.lost: dict[str, int] = collections.Counter()
 
     def see(self, header) -> None:
+        """Count the packets missing before ``header``'s sequence number (a duplicate or one out
+        of order counts none).
+
+        Parameters
+        ----------
+        header : railride.realtime.protocol.Header
+            The packet's header: type, session, sequence number.
+        """
         key = (header.type, header.session)
         last = self._last.get(key)
         if last is not None:
@@ -83,7 +114,18 @@ class Monitor:
 
     ``compensation`` (0–1) is the ratio the operator asked for, ``floor_gain`` the
     vehicle's quasi-static floor value per unit track-plane acceleration (1 + s_r): the
-    two quasi-static references of the lateral-acceleration plot."""
+    two quasi-static references of the lateral-acceleration plot.
+
+    Parameters
+    ----------
+    line : dict
+        The line as `railride.gui.geometry.line_payload` gives it (its ``transitions``
+        and ``start_km``).
+    floor_gain : float
+        Quasi-static floor gain (dimensionless).
+    compensation : float
+        Tilt compensation (0 … 1).
+    """
 
     def __init__(self, line: dict, floor_gain: float, compensation: float):
         self.line, self.floor_gain, self.compensation = line, floor_gain, compensation
@@ -106,7 +148,15 @@ class Monitor:
 
     # ---- input ---------------------------------------------------------------------
     def packet(self, packet, now: float) -> None:
-        """Take one packet received at ``now`` (monotonic s)."""
+        """Take one packet received at ``now`` (monotonic s).
+
+        Parameters
+        ----------
+        packet : railride.realtime.link.Packet
+            The packet (header and decoded message).
+        now : float
+            Monotonic time (s) it arrived.
+        """
         h, m = packet.header, packet.message
         self.losses.see(h)
         if h.type is MsgType.VEHICLE_STATE:
@@ -142,7 +192,20 @@ class Monitor:
         )
 
     def alive(self, name: str, now: float) -> bool:
-        """True when subsystem ``name`` was heard within `ALIVE_S` of ``now`` (monotonic s)."""
+        """True when subsystem ``name`` was heard within `ALIVE_S` of ``now`` (monotonic s).
+
+        Parameters
+        ----------
+        name : str
+            ``dynamics``, ``tcu`` or ``motion``.
+        now : float
+            Monotonic time (s).
+
+        Returns
+        -------
+        bool
+            Whether it was heard.
+        """
         t = self.heard.get(name)
         return t is not None and now - t <= ALIVE_S
 
@@ -162,7 +225,19 @@ class Monitor:
 
     def sample(self, now: float) -> dict | None:
         """The plot sample of the newest state received, if one is due at ``now``
-        (monotonic s) and a state came since the last sample; else None."""
+        (monotonic s) and a state came since the last sample; else None.
+
+        Parameters
+        ----------
+        now : float
+            Monotonic time (s).
+
+        Returns
+        -------
+        dict or None
+            The sample, keyed as `railride.gui.export.SAMPLE_COLUMNS` (SI units) plus the
+            send time ``tw`` (Unix ms), bogie angles and flags.
+        """
         if self._newest is None or now - self._last_sample < SAMPLE_PERIOD:
             return None
         self._last_sample = now
@@ -214,7 +289,23 @@ class Monitor:
 
     # ---- output --------------------------------------------------------------------
     def status(self, now: float, gateway: dict, views: list[dict]) -> dict:
-        """Every subsystem's health for the status panel (JSON-ready)."""
+        """Every subsystem's health for the status panel (JSON-ready).
+
+        Parameters
+        ----------
+        now : float
+            Monotonic time (s).
+        gateway : dict
+            The gateway's own counters (`railride.gui.gateway.Gateway.gateway_status`).
+        views : list of dict
+            Per 3D view its ``fps``, ``scale``, ``delay_ms`` and ``skipped`` frames.
+
+        Returns
+        -------
+        dict
+            ``dynamics``, ``tcu``, ``motion``, ``gui`` (``gateway``) and ``visual`` (the
+            ``views``) entries: heard or not, rates (Hz), losses, the nodes' own status.
+        """
 
         def alive(name):
             return self.alive(name, now)

@@ -32,7 +32,24 @@ from railride.gui.monitor import Monitor
 
 async def handle(gateway, client: Client, message: dict) -> dict:
     """Handle one browser message to ``gateway`` (a `railride.gui.gateway.Gateway`); the
-    reply (ack or error naming the field), or {} for none."""
+    reply (ack or error naming the field), or {} for none.
+
+    Parameters
+    ----------
+    gateway : railride.gui.gateway.Gateway
+        The gateway.
+    client : Client
+        The browser that sent it (an ``fps`` report updates it).
+    message : dict
+        The message: ``type`` ``fps``, ``run``, ``set``, ``record``, ``ack`` or
+        ``scenario`` (`railride.gui.commands`), and an optional ``id``.
+
+    Returns
+    -------
+    dict
+        ``{"type": "ack", "id", "settings"}``, ``{"type": "error", "id", "field",
+        "message"}``, or {} for an ``fps`` report.
+    """
     kind = message.get("type")
     ident = message.get("id")
     try:

@@ -33,6 +33,7 @@ class RunningComfort:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every sample and the stream's rate (a new run)."""
         self.fs: float | None = None
         self.refused: str | None = None  # why Cc is not computed (the stream's rate)
         self._t: list[float] = []
@@ -42,7 +43,15 @@ class RunningComfort:
         self._n = 0
 
     def add(self, t: float, ay: float, az: float) -> None:
-        """One sample: sim time (s), lateral and vertical specific force (m/s²)."""
+        """One sample: sim time (s), lateral and vertical specific force (m/s²).
+
+        Parameters
+        ----------
+        t : float
+            Simulation time (s).
+        ay, az : float
+            Lateral and vertical specific force on the car body floor (m/s²).
+        """
         if self.refused is not None:
             return
         self._pending.append((ay, az))
@@ -65,7 +74,13 @@ class RunningComfort:
 
     def value(self) -> tuple[float | None, float | None]:
         """(Cc_y, Cc_z) in m/s², None until the stream's rate is known (and for good when
-        it is too slow: `refused`)."""
+        it is too slow: `refused`).
+
+        Returns
+        -------
+        cc_y, cc_z : float or None
+            Lateral (Wd) and vertical (Wb) Cc (m/s²).
+        """
         filters, rings, fs = self._filters, self._rings, self.fs  # set together (`add`)
         if filters is None or rings is None or fs is None:
             return None, None
@@ -91,7 +106,16 @@ class TransitionComfort:
     """P_CT (standing, %) of each curve transition once the car is `P_CT_MARGIN` past its
     end, by EN 12299's procedure (`p_ct_transition`) on the samples from `P_CT_MARGIN`
     before its start to `P_CT_MARGIN` after its end, as `railride run` computes it. A
-    transition whose window was not seen from its beginning is skipped."""
+    transition whose window was not seen from its beginning is skipped.
+
+    Parameters
+    ----------
+    transitions : list of dict
+        The line's transitions (`railride.gui.geometry.transitions`): ``start`` and ``end``
+        (m of s).
+    start_km : float
+        The kilometre post at s = 0 (km), for the results' ``km``.
+    """
 
     def __init__(self, transitions: list[dict], start_km: float):
         self.transitions, self.start_km = transitions, start_km
@@ -99,18 +123,43 @@ class TransitionComfort:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every sample and result (a new run)."""
         self._data: list[tuple[float, float, float, float]] = []  # t, s, ay, roll rate
         self._done: set[int] = set()
         self.results = []
 
     def add(self, t: float, s: float, ay: float, roll_rate: float) -> None:
-        """One sample: sim time (s), position (m), lateral acceleration (m/s²), roll rate (rad/s)."""
+        """One sample: sim time (s), position (m), lateral acceleration (m/s²), roll rate (rad/s).
+
+        Parameters
+        ----------
+        t : float
+            Simulation time (s).
+        s : float
+            Car centre position along the line (m).
+        ay : float
+            Lateral specific force on the car body floor (m/s²).
+        roll_rate : float
+            Car body roll rate (rad/s).
+        """
         self._data.append((t, s, ay, roll_rate))
         if t - self._data[0][0] > KEEP_S and len(self._data) > 1000:
             del self._data[: len(self._data) // 4]
 
     def check(self, s_now: float) -> list[dict]:
-        """The transitions completed since the last call, with their P_CT."""
+        """The transitions completed since the last call, with their P_CT.
+
+        Parameters
+        ----------
+        s_now : float
+            The car's position now (m of s).
+
+        Returns
+        -------
+        list of dict
+            ``curve``, ``which``, ``km`` (of its start), ``p_ct`` (%), the largest ``accel``
+            (m/s²), ``jerk`` (m/s³) and ``roll_rate_deg_s`` (deg/s).
+        """
         new = []
         for i, tr in enumerate(self.transitions):
             if i in self._done or s_now < tr["end"] + P_CT_MARGIN:

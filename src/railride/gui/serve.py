@@ -22,7 +22,15 @@ def _log(text: str) -> None:
 
 def announce(access: Access, what: str = "gui: operator GUI") -> None:
     """Print where the pages are (the operator GUI and the 3D view), with the access
-    token when one is needed."""
+    token when one is needed.
+
+    Parameters
+    ----------
+    access : Access
+        The server's checks (`railride.gui.web.serve_http`).
+    what : str, optional
+        What serves, ``"gui: operator GUI"`` or ``"viewer: FOLDER"``.
+    """
     shown = "127.0.0.1" if access.host in ("0.0.0.0", "::") else access.host
     url = access.page_url(shown)
     view = f" ; 3D view at {url.split('?')[0]}view" if what.startswith("gui") else ""
@@ -84,9 +92,38 @@ def run_simulator(
     dome=None,
 ) -> None:
     """Start the processes and the gateway on base + 5; serve until Ctrl-C or until the
-    dynamics server ends (its ``--duration``); then stop everything. ``fallback``: serve
-    on a free port if ``http``'s is in use; ``output``: the folder for the GUI's
-    recordings and run reports; ``token``, ``folders``, ``key``, ``dome``: see `Gateway`."""
+    dynamics server ends (its ``--duration``); then stop everything.
+
+    Parameters
+    ----------
+    simulator : railride.gui.supervisor.Simulator
+        The processes' owner.
+    settings : Settings
+        The operator's settings at the start.
+    ports : railride.gui.supervisor.Ports
+        The UDP ports, base + 0 … 5.
+    http : tuple of (str, int)
+        HTTP host and port of the pages.
+    record : Path or None
+        The view port's capture file (then the gateway relays to base + 3).
+    fallback : bool, optional
+        Serve on a free port if ``http``'s is in use.
+    output : Path or None, optional
+        Folder for the GUI's recordings and run reports (default `Gateway`'s).
+    token : str or None, optional
+        The access token.
+    folders : iterable of Path, optional
+        Folders whose files a browser may name.
+    key : bytes or None, optional
+        The shared key of a keyed simulator.
+    dome : railride.gui.dome.CalibrationFile or None, optional
+        The dome calibration (default the shipped one).
+
+    Raises
+    ------
+    InputError
+        A scenario the gateway cannot use, or an HTTP address it cannot bind.
+    """
 
     async def main():
         relay = [(ports.host, ports.base + 3)] if record is not None else []
@@ -127,7 +164,36 @@ def run_gateway(
     key: bytes | None = None,
     dome=None,
 ) -> None:
-    """The gateway alone: subscribe on ``listen``, command ``targets``, serve ``http``."""
+    """The gateway alone: subscribe on ``listen``, command ``targets``, serve ``http``.
+
+    Parameters
+    ----------
+    settings : Settings
+        The operator's settings at the start.
+    base : Path or None
+        The scenario file's folder (its files a browser may name).
+    listen : tuple of (str, int)
+        UDP host and port this gateway receives on.
+    targets : list of tuple of (str, int)
+        The dynamics server, TCU and motion base addresses (commands go there).
+    http : tuple of (str, int)
+        HTTP host and port of the pages.
+    output : Path or None, optional
+        Folder for the GUI's recordings and run reports.
+    token : str or None, optional
+        The access token.
+    folders : iterable of Path, optional
+        Folders whose files a browser may name.
+    key : bytes or None, optional
+        The shared key of a keyed simulator.
+    dome : railride.gui.dome.CalibrationFile or None, optional
+        The dome calibration (default the shipped one).
+
+    Raises
+    ------
+    InputError
+        A scenario the gateway cannot use, or an HTTP address it cannot bind.
+    """
 
     async def main():
         gateway = _gateway(

@@ -35,12 +35,37 @@ STOP_TIMEOUT = 10.0  # s a child gets to stop before it is killed
 
 @dataclass(frozen=True)
 class Ports:
-    """The simulator's UDP ports on ``host``: base + 0…5."""
+    """The simulator's UDP ports on ``host``: base + 0…5.
+
+    Attributes
+    ----------
+    base : int
+        The first UDP port (the dynamics server's).
+    host : str
+        The host they are on (loopback).
+    """
 
     base: int
     host: str = "127.0.0.1"
 
     def address(self, offset: int) -> str:
+        """The address of port base + ``offset``.
+
+        Parameters
+        ----------
+        offset : int
+            0 … 5: sim, TCU, motion, view, actuators, GUI gateway.
+
+        Returns
+        -------
+        str
+            ``HOST:PORT``.
+
+        Examples
+        --------
+        >>> Ports(47100).address(5)
+        '127.0.0.1:47105'
+        """
         return f"{self.host}:{self.base + offset}"
 
     sim = property(lambda self: self.address(0))
@@ -64,7 +89,32 @@ def _toml_value(value) -> str:
 
 
 def to_toml(data: dict) -> str:
-    """A TOML document for a dict of scalars, lists and one level of tables (None left out)."""
+    """A TOML document for a dict of scalars, lists and one level of tables (None left out).
+
+    Parameters
+    ----------
+    data : dict
+        Keys to scalars (bool, int, float, str), lists of them, or dicts of them (tables).
+
+    Returns
+    -------
+    str
+        The TOML text.
+
+    Raises
+    ------
+    TypeError
+        A value of another type.
+
+    Examples
+    --------
+    >>> print(to_toml({"kind": "curving", "end_km": None, "tilt": {"compensation": 0.7}}))
+    kind = "curving"
+    <BLANKLINE>
+    [tilt]
+    compensation = 0.7
+    <BLANKLINE>
+    """
     lines, tables = [], []
     for key, value in data.items():
         if isinstance(value, dict):
@@ -82,7 +132,24 @@ def scenario_file(
 ) -> Path:
     """``scenario`` with the operator's settings, written to ``folder``; vehicle and line
     paths made absolute (the vehicle relative to ``base``, the line to the working
-    directory, as the simulator reads them)."""
+    directory, as the simulator reads them).
+
+    Parameters
+    ----------
+    scenario : CurvingScenario
+        The scenario running.
+    base : Path or None
+        The folder its vehicle path is relative to.
+    settings : Settings
+        The operator's settings (line, vehicle, strategy, compensation).
+    folder : Path
+        The folder written to (`Processes.folder`).
+
+    Returns
+    -------
+    Path
+        ``folder/scenario.toml``.
+    """
     data = scenario.model_dump()
     vehicle = settings.vehicle
     if vehicle not in shipped_vehicles() and base is not None and not Path(vehicle).is_absolute():
@@ -104,7 +171,25 @@ class Processes:
 
     ``motion_args(listen, status, send)`` gives the motion node's arguments (None when
     no motion base is installed); ``gui`` adds the gateway's port to the subscribers;
-    ``autostart``: the dynamics server drives off at once (else it waits, READY)."""
+    ``autostart``: the dynamics server drives off at once (else it waits, READY).
+
+    Parameters
+    ----------
+    ports : Ports
+        The UDP ports.
+    motion_args : callable
+        ``motion_args(listen, status, send)`` → list of str, or None.
+    record : Path or None
+        The view port's capture file, or None for no recorder.
+    gui : bool
+        Whether the GUI gateway subscribes (base + 5).
+    log : callable, optional
+        Takes one line (str); default stderr.
+    autostart : bool, optional
+        Whether the dynamics server drives off at once.
+    key : str, optional
+        The shared key file passed to sim and TCU (``''``: none).
+    """
 
     def __init__(
         self,
@@ -140,7 +225,24 @@ class Processes:
     def commands(
         self, scenario: Path | None, motion: bool, internal_tcu: bool, duration: float | None
     ) -> dict[str, list[str]]:
-        """The command line of each child, by name (the dynamics server last)."""
+        """The command line of each child, by name (the dynamics server last).
+
+        Parameters
+        ----------
+        scenario : Path or None
+            The scenario file (None: the default scenario).
+        motion : bool
+            Whether to run the motion base (when installed).
+        internal_tcu : bool
+            Whether the dynamics server runs the TCU inside.
+        duration : float or None
+            The dynamics server's ``--duration`` (s).
+
+        Returns
+        -------
+        dict of str to list of str
+            ``tcu``, ``motion`` (if it runs) and ``sim`` command lines.
+        """
         p, head = self.ports, self.head
         extra = [] if scenario is None else [str(scenario)]
         gui_to = ["--to", p.gui] if self.gui else []
@@ -187,7 +289,24 @@ class Processes:
     def start(
         self, scenario: Path | None, motion: bool, internal_tcu: bool, duration: float | None
     ) -> list[str]:
-        """Start the set (and the recorder, once); the names started."""
+        """Start the set (and the recorder, once); the names started.
+
+        Parameters
+        ----------
+        scenario : Path or None
+            The scenario file (None: the default scenario).
+        motion : bool
+            Whether to run the motion base (when installed).
+        internal_tcu : bool
+            Whether the dynamics server runs the TCU inside.
+        duration : float or None
+            The dynamics server's ``--duration`` (s).
+
+        Returns
+        -------
+        list of str
+            The children started (`commands`' names).
+        """
         with self._lock:
             if self.record is not None and self.recorder is None:
                 self.recorder = subprocess.Popen(
@@ -202,7 +321,13 @@ class Processes:
             return list(commands)
 
     def sim_exited(self) -> bool:
-        """True once the dynamics server has ended by itself (e.g. its --duration)."""
+        """True once the dynamics server has ended by itself (e.g. its --duration).
+
+        Returns
+        -------
+        bool
+            False while it runs, during a restart and before the first start.
+        """
         sim = self.children.get("sim")
         return sim is not None and not self._lock.locked() and sim.poll() is not None
 
@@ -212,7 +337,13 @@ class Processes:
         process started in the background), wait, kill after `STOP_TIMEOUT`. One at a
         time, because each prints its summary line on the shared stdout as it stops, and
         a line longer than a pipe's atomic write (4 kB; the dynamics server's is 5–6 kB)
-        could be interleaved with another's."""
+        could be interleaved with another's.
+
+        Parameters
+        ----------
+        recorder : bool, optional
+            Whether to stop the recorder too.
+        """
         with self._lock:
             children = dict(reversed(self.children.items()))  # started with the dynamics last
             if recorder and self.recorder is not None:
@@ -230,7 +361,13 @@ class Processes:
                 self.codes.setdefault(name, []).append(code)
 
     def failures(self) -> dict[str, list[int]]:
-        """Exit codes other than a clean stop, by child."""
+        """Exit codes other than a clean stop, by child.
+
+        Returns
+        -------
+        dict of str to list of int
+            Child name → its exit codes not in `STOPPED_OK`.
+        """
         return {
             n: [c for c in codes if c not in STOPPED_OK]
             for n, codes in self.codes.items()
@@ -238,13 +375,28 @@ class Processes:
         }
 
     def close(self) -> None:
+        """Stop every child and the recorder; remove the private folder."""
         self.stop(recorder=True)
         self._folder.cleanup()
 
 
 class Simulator:
     """The processes run on the operator's settings, restartable on new ones, within an
-    overall ``duration`` (s of wall time; None: until stopped)."""
+    overall ``duration`` (s of wall time; None: until stopped).
+
+    Parameters
+    ----------
+    processes : Processes
+        The children.
+    scenario : CurvingScenario
+        The scenario at the start.
+    base : Path or None
+        Its file's folder (vehicle paths are relative to it).
+    source : Path or None
+        The user's scenario file (None: the default scenario).
+    duration : float or None
+        Overall wall time (s), or None.
+    """
 
     def __init__(
         self,
@@ -259,10 +411,30 @@ class Simulator:
         self.restarts = 0
 
     def remaining(self) -> float | None:
+        """The wall time left of the overall ``duration``.
+
+        Returns
+        -------
+        float or None
+            Seconds left (at least 1 ms), or None without a duration.
+        """
         return None if self.end is None else max(self.end - time.monotonic(), 0.001)
 
     def start(self, settings: Settings, path: Path | None = None) -> list[str]:
-        """Start on ``settings`` from scenario file ``path`` (None: write one)."""
+        """Start on ``settings`` from scenario file ``path`` (None: write one).
+
+        Parameters
+        ----------
+        settings : Settings
+            The operator's settings.
+        path : Path or None, optional
+            A scenario file; None to write one from ``settings`` (`scenario_file`).
+
+        Returns
+        -------
+        list of str
+            The children started.
+        """
         if path is None:
             path = scenario_file(self.scenario, self.base, settings, self.processes.folder)
         return self.processes.start(
@@ -270,14 +442,33 @@ class Simulator:
         )
 
     def first(self, settings: Settings) -> list[str]:
-        """The first start, on the user's own scenario file (None: the default scenario)."""
+        """The first start, on the user's own scenario file (None: the default scenario).
+
+        Parameters
+        ----------
+        settings : Settings
+            The operator's settings (motion, TCU).
+
+        Returns
+        -------
+        list of str
+            The children started.
+        """
         return self.processes.start(
             self.source, settings.motion, not settings.external_tcu, self.remaining()
         )
 
     def restart(self, settings: Settings, scenario=None) -> None:
         """Stop the set, then start it on ``settings`` (blocking, seconds); ``scenario``:
-        (CurvingScenario, its folder) of a scenario file the operator chose instead."""
+        (CurvingScenario, its folder) of a scenario file the operator chose instead.
+
+        Parameters
+        ----------
+        settings : Settings
+            The new settings.
+        scenario : tuple of (CurvingScenario, Path) or None, optional
+            A scenario the operator chose and its folder; None to keep the current one.
+        """
         if scenario is not None:
             self.scenario, self.base = scenario
         self.processes.log(

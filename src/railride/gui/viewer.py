@@ -29,7 +29,18 @@ def _finite(values: np.ndarray) -> list:
 
 
 class RunFolder:
-    """A `railride run` output folder: summary.json required, timeseries.nc and PNGs optional."""
+    """A `railride run` output folder: summary.json required, timeseries.nc and PNGs optional.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder.
+
+    Raises
+    ------
+    InputError
+        No summary.json, or one that is not JSON, naming the folder.
+    """
 
     def __init__(self, folder: Path):
         self.folder = Path(folder)
@@ -46,9 +57,23 @@ class RunFolder:
         self.data = xr.load_dataset(path) if path.is_file() else None
 
     def images(self) -> list[str]:
+        """The PNG plots of the folder.
+
+        Returns
+        -------
+        list of str
+            Their file names, sorted.
+        """
         return sorted(p.name for p in self.folder.glob("*.png"))
 
     def channels(self) -> list[dict]:
+        """The numeric channels of timeseries.nc (none without it).
+
+        Returns
+        -------
+        list of dict
+            ``name``, ``units``, ``long_name`` and ``dims`` of each.
+        """
         if self.data is None:
             return []
         out = []
@@ -66,6 +91,14 @@ class RunFolder:
         return out
 
     def info(self) -> dict:
+        """What the viewer's page shows first.
+
+        Returns
+        -------
+        dict
+            ``folder``, ``name`` (the scenario's, else the folder's), ``summary``, ``images``
+            and ``channels``.
+        """
         name = (
             self.summary.get("scenario", {}).get("name")
             if isinstance(self.summary.get("scenario"), dict)
@@ -80,7 +113,24 @@ class RunFolder:
         }
 
     def series(self, name: str) -> dict:
-        """One channel along its last dimension, one series per combination of the others."""
+        """One channel along its last dimension, one series per combination of the others.
+
+        Parameters
+        ----------
+        name : str
+            The channel (a data variable of timeseries.nc).
+
+        Returns
+        -------
+        dict
+            ``name``, ``units``, ``x_label``, ``x_units``, ``x`` and ``series`` (``label``,
+            ``values``), thinned to at most `MAX_POINTS` points; NaN as None.
+
+        Raises
+        ------
+        KeyError
+            No such channel (or no timeseries.nc).
+        """
         if self.data is None or name not in self.data.data_vars:
             raise KeyError(name)
         var = self.data[name]
@@ -134,6 +184,18 @@ class _Api(tornado.web.RequestHandler):
 
 
 def application(run: RunFolder) -> tornado.web.Application:
+    """The viewer's page, its JSON API (``/api/run``, ``/api/series?name=``) and files.
+
+    Parameters
+    ----------
+    run : RunFolder
+        The folder shown.
+
+    Returns
+    -------
+    tornado.web.Application
+        The application (not yet listening).
+    """
     return tornado.web.Application(
         [
             (r"/", _Page, {"name": "viewer.html"}),
@@ -147,7 +209,22 @@ def application(run: RunFolder) -> tornado.web.Application:
 
 def serve(folder: Path, http, token: str | None = None) -> None:
     """Serve ``folder`` on ``http`` (host, port) until Ctrl-C, behind the same checks as
-    the gateway (`railride.gui.access`)."""
+    the gateway (`railride.gui.access`).
+
+    Parameters
+    ----------
+    folder : Path
+        A `railride run` output folder.
+    http : tuple of (str, int)
+        Host and port (port 0: any free one).
+    token : str or None, optional
+        The access token (`railride.gui.access.Access.for_bind`).
+
+    Raises
+    ------
+    InputError
+        Not a run folder (`RunFolder`), or an address it cannot bind.
+    """
     run = RunFolder(folder)
 
     async def main():

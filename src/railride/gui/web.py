@@ -47,7 +47,33 @@ def serve_http(
     """Serve ``application`` on ``http`` (host, port; port 0 for any free one) behind the
     `Access` checks (``token``: see `Access.for_bind`): the server and its access; `InputError`
     naming --http if it cannot bind. With ``fallback`` a port in use is replaced by a free
-    one (for the default port)."""
+    one (for the default port).
+
+    Parameters
+    ----------
+    application : tornado.web.Application
+        The application served.
+    http : tuple of (str, int)
+        Host and port.
+    fallback : bool, optional
+        Serve on a free port if ``http``'s is in use.
+    log : callable, optional
+        Takes one line (str); default stderr.
+    token : str or None, optional
+        The access token (`Access.for_bind`).
+
+    Returns
+    -------
+    server : tornado.httpserver.HTTPServer
+        The server, listening.
+    access : Access
+        Its checks (the port bound, the token).
+
+    Raises
+    ------
+    InputError
+        An address it cannot bind (key ``--http``).
+    """
     try:
         sockets = tornado.netutil.bind_sockets(http[1], http[0])
     except OSError as exc:
@@ -66,7 +92,18 @@ def serve_http(
 
 def application(gateway) -> tornado.web.Application:
     """The gateway's pages, API, files and WebSocket (`Gateway`; the URLs in this module's
-    docstring)."""
+    docstring).
+
+    Parameters
+    ----------
+    gateway : railride.gui.gateway.Gateway
+        The gateway the pages talk to.
+
+    Returns
+    -------
+    tornado.web.Application
+        The application (not yet listening).
+    """
     return tornado.web.Application(
         [
             (r"/", _Page, {"name": "gui.html"}),
