@@ -22,6 +22,8 @@ PACKAGES = (
     "vehicles",
     "fmu",
     "analysis",
+    "cli",
+    "gui",
 )
 
 
