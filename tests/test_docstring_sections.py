@@ -24,7 +24,6 @@ PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per pac
 
 TO_DO = [  # modules whose public functions and classes still lack these sections
     # being edited by other changes at the time (their owners write the sections)
-    "railride.comfort.weighting_analog",
     "railride.scenario.run",
     # its sections would take it past 500 lines: to be split first
     "railride.track.irregularities",
@@ -32,9 +31,7 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.dome",
     "railride.gui.gateway",
 ]
-METHODS_TO_DO: list[str] = [  # and those whose public methods do
-    "railride.comfort.weighting",  # being edited by another change
-]
+METHODS_TO_DO: list[str] = []  # and those whose public methods do
 
 
 def modules(package: str) -> list[str]:

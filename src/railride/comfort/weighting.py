@@ -236,7 +236,19 @@ class WeightingFilter:
         self._zi: np.ndarray | None = None
 
     def process(self, x: npt.ArrayLike) -> np.ndarray:
-        """Weighted acceleration (same unit as `x`) for the next chunk `x` (1-D)."""
+        """Weight the next chunk of a record, carrying the filter state across chunks.
+
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            The next samples (any unit, e.g. m/s²); the first chunk sets the initial state
+            to the steady state of its first sample.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The weighted samples, in the unit of `x`.
+        """
         x = np.asarray(x, dtype=float)
         if x.size == 0:
             return x.copy()

@@ -28,7 +28,26 @@ BUTTERWORTH_Q = 1.0 / math.sqrt(2.0)
 
 @dataclass(frozen=True)
 class WeightingParameters:
-    """Corner frequencies (Hz), quality factors and gain of one weighting; None = ∞."""
+    """Corner frequencies (Hz), quality factors and gain of one weighting (ISO 8041-1 Table 3
+    form: high pass, low pass, acceleration–velocity transition, upward step).
+
+    Attributes
+    ----------
+    f1, f2 : float
+        Band-limiting high-pass and low-pass corners (Hz), Butterworth (Q = 1/√2).
+    f3, f4 : float or None
+        Acceleration–velocity transition: numerator and denominator corners (Hz); None = ∞
+        (the stage is absent).
+    q4 : float or None
+        Quality factor of the transition's denominator.
+    f5, q5, f6, q6 : float or None
+        Upward step: numerator and denominator corners (Hz) and their quality factors; None
+        where the weighting has no step.
+    k : float
+        Gain (1).
+    source : str
+        Where the values come from.
+    """
 
     f1: float
     f2: float
@@ -237,7 +256,27 @@ def _stages(p: WeightingParameters) -> list[tuple[str, np.ndarray, np.ndarray, f
 
 
 def analog_zpk(name: str, variant: str = "iso8041") -> tuple[np.ndarray, np.ndarray, float]:
-    """Zeros, poles (rad/s) and gain of the analog weighting, as scipy.signal zpk."""
+    """Zeros, poles and gain of the analog weighting, as scipy.signal zpk.
+
+    Parameters
+    ----------
+    name : str
+        Weighting ("Wb", "Wc", "Wd", "We", "Wf", "Wj" or "Wk"; any case).
+    variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        As in `parameters`.
+
+    Returns
+    -------
+    zeros, poles : ndarray of complex
+        In rad/s.
+    gain : float
+        So that H(s) = gain · Π(s − zeros) / Π(s − poles).
+
+    Raises
+    ------
+    InputError
+        An unknown weighting or variant.
+    """
     p = parameters(name, variant)
     zeros: list[complex] = []
     poles: list[complex] = []
@@ -250,6 +289,24 @@ def analog_zpk(name: str, variant: str = "iso8041") -> tuple[np.ndarray, np.ndar
 
 
 def analog_ba(name: str, variant: str = "iso8041") -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and denominator polynomials in s (rad/s) of the analog weighting."""
+    """Numerator and denominator polynomials in s (rad/s) of the analog weighting.
+
+    Parameters
+    ----------
+    name : str
+        Weighting ("Wb", "Wc", "Wd", "We", "Wf", "Wj" or "Wk"; any case).
+    variant : {"iso8041", "en12299-coded"}, default "iso8041"
+        As in `parameters`.
+
+    Returns
+    -------
+    b, a : ndarray
+        Coefficients in descending powers of s, as scipy.signal.freqs takes them.
+
+    Raises
+    ------
+    InputError
+        An unknown weighting or variant.
+    """
     b, a = signal.zpk2tf(*analog_zpk(name, variant))
     return np.real(b), np.real(a)
