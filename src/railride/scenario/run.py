@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -12,36 +11,34 @@ import xarray as xr
 
 from railride import comfort
 from railride.comfort.report import comfort_report
-from railride.comfort.weighting import MINIMUM_RATE
 from railride.engine import discretize, simulate, state_space
 from railride.engine.excitation import lead_motion, lead_motion_profile, rail_inputs
 from railride.errors import InputError
-from railride.limits import bound
 from railride.model.assembly import LinearModel, assemble
 from railride.model.checks import check_vehicle
-from railride.model.outputs import Output
 from railride.scenario.active import check_channels, run_active
+from railride.scenario.run_checks import (
+    _check_reference,
+    _check_timing,
+    check_comfort_rate,
+    check_size,
+)
+from railride.scenario.run_outputs import DEFAULT_OUTPUTS, _outputs, channel_name
 from railride.scenario.schema import Scenario, load_scenario, require, vehicle_for
 from railride.track.irregularities import Dip, Joint, MeasuredProfile, ProfileSum, synthesise
 from railride.track.profile import CosineBump
 from railride.vehicles import Vehicle
 
-FINEST_TIME_STEP = 1e-4  # s: a finer step is named as the cause of a run too long
-# Records per rail input in the memory estimate: height, rate, wheel position and speed, and
-# the engine's work arrays; calibrated on the peak RSS of a seed-001 run at 1 ms, one speed:
-# 535 MB at 400 s against 350 MB at 2 s, +185 MB for an estimate of 179 MB [measured].
-MEMORY_RECORDS_PER_INPUT = 6
-SAMPLES_PER_WAVELENGTH = 10  # finest track feature must span at least this many steps
-NYQUIST_MARGIN = 2.5  # sampling rate ≥ this × the highest comfort band edge
-
-# Outputs when a scenario lists none: (name, body, point from the CG of this body, quantities)
-DEFAULT_OUTPUTS = (
-    ("car_body_centre", "car_body", "car_body", ("displacement", "acceleration")),
-    ("floor_above_bogie_1", "car_body", "bogie_1", ("acceleration",)),
-    ("floor_above_bogie_2", "car_body", "bogie_2", ("acceleration",)),
-    ("bogie_1", "bogie_1", "bogie_1", ("acceleration",)),
-    ("bogie_2", "bogie_2", "bogie_2", ("acceleration",)),
-)
+# imported from here too: the checks and the channels a run applies (run_checks, run_outputs)
+__all__ = [
+    "DEFAULT_OUTPUTS",
+    "RunResult",
+    "channel_name",
+    "check_comfort_rate",
+    "check_size",
+    "run",
+    "run_file",
+]
 
 
 @dataclass(frozen=True)
@@ -195,133 +192,6 @@ def run(
     )
 
 
-def _check_reference(scenario: Scenario, outputs: list[Output], source: str) -> None:
-    """The ``[reference]`` channel is a vertical or lateral acceleration output, whose
-    Sperling Wz the run evaluates."""
-    if scenario.reference is None:
-        return
-    rated = [
-        channel_name(o)
-        for o in outputs
-        if o.quantity == "acceleration" and o.direction in ("y", "z")
-    ]
-    require(
-        scenario.reference.channel in rated,
-        f"channel {scenario.reference.channel!r} is not a vertical or lateral acceleration "
-        f"output of this run; those are: {', '.join(rated)}",
-        source,
-        "reference.channel",
-    )
-
-
-def check_size(scenario: Scenario, model: LinearModel, n_outputs: int, source: str) -> None:
-    """Refuse a run whose time steps or estimated memory exceed the limits, before any work.
-
-    Memory: 8 bytes per record sample; records per case: the outputs, two for the motion,
-    `MEMORY_RECORDS_PER_INPUT` per rail input.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        Duration (s), time step (s), speeds and controllers.
-    model : LinearModel
-        The vehicle (its rail inputs).
-    n_outputs : int
-        Output channels recorded.
-    source : str
-        The scenario file, for error messages.
-
-    Raises
-    ------
-    InputError
-        More steps than RAILRIDE_MAX_STEPS or more MB than RAILRIDE_MAX_MEMORY_MB
-        (`railride.limits.bound`), naming ``time_step`` or ``duration``.
-    """
-    dt = scenario.time_step
-    steps = scenario.duration / dt + 1
-    key = "time_step" if dt < FINEST_TIME_STEP else "duration"
-    bound(
-        steps,
-        "RAILRIDE_MAX_STEPS",
-        f"duration {scenario.duration:g} s at time_step {dt:g} s is a run of so many steps",
-        source=source,
-        key=key,
-    )
-    controllers = len(scenario.control.controllers) if scenario.control else 0
-    cases = max(1, len(scenario.speeds_ms)) * (1 + controllers)
-    records = n_outputs + MEMORY_RECORDS_PER_INPUT * len(model.inputs) + 2
-    megabytes = 8 * steps * cases * records / 1e6
-    bound(
-        megabytes,
-        "RAILRIDE_MAX_MEMORY_MB",
-        f"{cases} case(s) × {steps:.3g} steps × {records} records need about so many MB",
-        source=source,
-        key=key,
-    )
-
-
-def channel_name(output: Output) -> str:
-    """The record's name of an output channel, "<name>_<quantity>".
-
-    Parameters
-    ----------
-    output : Output
-        The output.
-
-    Returns
-    -------
-    str
-        Its variable name in the dataset.
-
-    Examples
-    --------
-    >>> channel_name(Output("car_body_centre", "acceleration", "car_body"))
-    'car_body_centre_acceleration'
-    """
-    return f"{output.name}_{output.quantity}"
-
-
-def _outputs(scenario: Scenario, model: LinearModel, source: str) -> list[Output]:
-    body_names = [b.name for b in model.description.bodies]
-    element_names = [e.name for e in model.description.elements]
-    specs: list[tuple[str, str, tuple[float, ...], str, str, Sequence[str], str]] = [
-        (
-            s.name,
-            s.body,
-            tuple(s.at) + (0.0,) * (3 - len(s.at)),
-            s.direction,
-            s.element,
-            s.quantities,
-            f"outputs.{i}",
-        )
-        for i, s in enumerate(scenario.outputs)
-    ]
-    if not specs:
-        for name, body, above, kinds in DEFAULT_OUTPUTS:
-            specs.append((name, body, model.description.body(above).cg, "z", "", kinds, "outputs"))
-    result = []
-    for name, body, at, direction, element, quantities, key in specs:
-        require(
-            not body or body in body_names,
-            f"unknown body {body!r}; the vehicle has: {', '.join(body_names)}",
-            source,
-            f"{key}.body",
-        )
-        require(
-            not element or element in element_names,
-            f"unknown element {element!r}; e.g. {', '.join(element_names[:4])}, …",
-            source,
-            f"{key}.element",
-        )
-        x, y, z = at
-        for quantity in quantities:
-            result.append(Output(name, quantity, body, (x, y, z), direction, element))
-    names = [channel_name(o) for o in result]
-    duplicate = next((x for x in names if names.count(x) > 1), None)
-    require(duplicate is None, f"two outputs give the channel {duplicate!r}", source, "outputs")
-    return result
-
-
 def _motions(scenario: Scenario, t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """(s, v) of the leading wheelset per case: constant speeds, or one speed profile."""
     if scenario.speed_profile_kmh:
@@ -386,58 +256,6 @@ def _profile(scenario: Scenario, source: str, spread: float, reach: float):
 def _measured_range(profile) -> tuple[float, float]:
     positions = [table.s for table in profile.tables.values()]
     return float(min(p[0] for p in positions)), float(max(p[-1] for p in positions))
-
-
-def _defects_end(scenario: Scenario) -> float | None:
-    """Where the last discrete defect ends (m), or None when there are only random ones."""
-    ends = []
-    for item in scenario.irregularities:
-        if item.type == "cosine_bump":
-            ends.append(item.start + item.length)
-        elif item.type == "dip":
-            ends.append(item.start + 2 * item.ramp + item.flat)
-        elif item.type == "joint":
-            ends.append(item.position + item.half_length)
-    return max(ends) if ends else None
-
-
-def check_comfort_rate(dt: float, comfort_spec, source: str) -> None:
-    """Refuse (key ``time_step``) a step that samples too coarsely for the comfort bands of
-    ``comfort_spec`` (a ComfortSpec) and the ISO 8041-1 weightings."""
-    top = max(comfort_spec.lines_band[1], comfort_spec.integral_band[1])
-    needed = max(NYQUIST_MARGIN * top, max(MINIMUM_RATE["matched"].values()))
-    require(
-        1.0 / dt >= needed,
-        f"{dt:g} s samples at {1 / dt:g} Hz, too coarse for the comfort evaluation (band up to "
-        f"{top:g} Hz, ISO 8041-1 weightings); use time_step ≤ {1 / needed:.3g} s",
-        source,
-        "time_step",
-    )
-
-
-def _check_timing(scenario, model, profile, motions, spread, source):
-    dt = scenario.time_step
-    fastest = max(float(v.max()) for _, v in motions)
-    finest = profile.shortest_wavelength / fastest
-    require(
-        finest >= SAMPLES_PER_WAVELENGTH * dt,
-        f"{dt:g} s is too coarse for the track input: its shortest feature "
-        f"({profile.shortest_wavelength:g} m) passes in {finest * 1e3:.3g} ms at "
-        f"{fastest:g} m/s; use time_step ≤ {finest / SAMPLES_PER_WAVELENGTH:.3g} s",
-        source,
-        "time_step",
-    )
-    check_comfort_rate(dt, scenario.comfort, source)
-    end = _defects_end(scenario)
-    if end is not None:
-        last = min(float(s[-1]) for s, _ in motions) - spread
-        require(
-            last > end,
-            f"{scenario.duration:g} s ends before the last wheelset has passed the track "
-            f"defects (it reaches s = {last:.3g} m of the {end:.3g} m needed)",
-            source,
-            "duration",
-        )
 
 
 def _lead_rail(model: LinearModel, system, u: np.ndarray, n: int) -> np.ndarray:
