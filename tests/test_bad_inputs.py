@@ -1,6 +1,6 @@
-"""Every bad input of issue 21, through the real command line (`railride.cli.main`):
-exit code 2, one line on stderr naming the file and the key, no traceback, nothing written;
-and `--out` never deletes what railride did not write."""
+"""Every bad input file of issue 21, through the real command line (`railride.cli.main`):
+exit code 2, one line on stderr naming the file and the key, no traceback, nothing written.
+The output folders (`--out`, `--plot`): test_bad_inputs_out.py."""
 
 import os
 import subprocess
@@ -9,12 +9,12 @@ from pathlib import Path
 
 import pytest
 
-import railride.motion
-from railride.cli import main
+from railride import motion
 from railride.vehicles import resolve
 
+from helpers.bad_inputs import assert_refused, railride, replace
 from helpers.recordings import recording
-from helpers.studies import SCENARIO  # seed-001 over a bump, 2 s at 1 ms, 20 and 40 m/s
+from helpers.studies import SCENARIO, STUDY  # seed-001 over a bump, 2 s at 1 ms, 20, 40 m/s
 
 CURVING = """
 kind = "curving"
@@ -41,22 +41,9 @@ radius_m = 600.0
 direction = "left"
 """
 
-STUDY = """
-name = "study"
-scenario = "s.toml"
-[metrics]
-peak = "channels.car_body_centre_displacement.peak"
-"""
-
 SEED = Path(resolve("seed-001")).read_text()
-PLATFORM = (Path(railride.motion.__file__).parent / "platforms" / "seed-000.toml").read_text()
-WASHOUT = (Path(railride.motion.__file__).parent / "washout" / "train.toml").read_text()
-
-
-def replace(text: str, old: str, new: str) -> str:
-    assert old in text, old
-    return text.replace(old, new)
-
+PLATFORM = (Path(motion.__file__).parent / "platforms" / "seed-000.toml").read_text()
+WASHOUT = (Path(motion.__file__).parent / "washout" / "train.toml").read_text()
 
 GOOD_CSV = recording(20.0)
 
@@ -346,163 +333,13 @@ CASES = {
         ["comfort", "{d}/r.csv"],
         ["r.csv", "shorter than one 5 s"],
     ),
-    # output places
-    "run: --out is a regular file": (
-        {"s.toml": SCENARIO, "f.txt": "mine"},
-        ["run", "{d}/s.toml", "--out", "{d}/f.txt"],
-        ["f.txt", "--out", "is a file"],
-    ),
-    "run: --out holds the scenario": (
-        {"x/s.toml": SCENARIO, "x/mine.txt": "mine"},
-        ["run", "{d}/x/s.toml", "--out", "{d}/x"],
-        ["--out", "holds the input"],
-    ),
-    "run: --out above the scenario": (
-        {"x/s.toml": SCENARIO},
-        ["run", "{d}/x/s.toml", "--out", "{d}"],
-        ["--out", "holds the input"],
-    ),
-    "run: --out .": (
-        {"x/s.toml": SCENARIO, "w/mine.txt": "mine"},
-        ["run", "{d}/x/s.toml", "--out", "."],
-        ["--out", "current folder"],
-        "w",
-    ),
-    "run: --out under /proc": (
-        {"s.toml": SCENARIO},
-        ["run", "{d}/s.toml", "--out", "/proc/railride"],
-        ["/proc/railride", "--out", "cannot write"],
-    ),
-    "study: --out holds files": (
-        {"s.toml": SCENARIO, "st.toml": STUDY, "o/mine.txt": "mine"},
-        ["study", "{d}/st.toml", "--out", "{d}/o"],
-        ["--out", "did not write", "--force"],
-    ),
-    "track: --plot at an existing file": (
-        {"f.png": "mine"},
-        ["track", "jungang", "--plot", "{d}/f.png"],
-        ["f.png", "--plot", "is a file"],
-    ),
-    "comfort: --plot at an existing file": (
-        {"r.csv": GOOD_CSV, "f.png": "mine"},
-        ["comfort", "{d}/r.csv", "--plot", "{d}/f.png"],
-        ["f.png", "--plot", "is a file"],
-    ),
 }
-
-
-def write(folder: Path, files: dict) -> dict[Path, bytes | None]:
-    """Create ``files`` in ``folder``; return every path with its bytes (None: a folder)."""
-    made = {}
-    for name, text in files.items():
-        path = folder / name.rstrip("/")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        if name.endswith("/"):
-            path.mkdir(exist_ok=True)
-            made[path] = None
-        else:
-            data = text if isinstance(text, bytes) else text.encode()
-            path.write_bytes(data)
-            made[path] = data
-    return made
-
-
-def tree(folder: Path) -> set[str]:
-    return {str(p.relative_to(folder)) for p in folder.rglob("*")}
-
-
-def railride(capsys, *args) -> tuple[int, str, str]:
-    """Run the command line in this process: (exit code, stdout, stderr)."""
-    with pytest.raises(SystemExit) as stop:
-        main([str(a) for a in args])
-    out = capsys.readouterr()
-    return stop.value.code, out.out, out.err
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", CASES)
 def test_bad_input_is_one_line_naming_file_and_key(tmp_path, capsys, monkeypatch, name):
-    files, args, words, *cwd = CASES[name]
-    made = write(tmp_path, files)
-    monkeypatch.chdir(tmp_path / (cwd[0] if cwd else ""))
-    before = tree(tmp_path)
-    args = [a.replace("{d}", str(tmp_path)).replace("OUT", str(tmp_path / "out")) for a in args]
-    code, out, err = railride(capsys, *args)
-    assert code == 2, (out, err)
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    for word in words:
-        assert word.replace("{d}", str(tmp_path)) in lines[0], (word, lines[0])
-    assert "Traceback" not in err + out
-    assert tree(tmp_path) == before, "something was written or removed"
-    for path, data in made.items():
-        assert data is None or path.read_bytes() == data
-
-
-def test_out_on_a_folder_of_user_files_is_refused_and_kept(tmp_path, capsys, monkeypatch):
-    """The data-loss case: a folder of the user's is never replaced without --force."""
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "s.toml").write_text(SCENARIO)
-    mine = tmp_path / "results"
-    (mine / "sub").mkdir(parents=True)
-    (mine / "notes.txt").write_text("my notes")
-    (mine / "sub" / "data.csv").write_text("1,2,3\n")
-    code, _, err = railride(capsys, "run", tmp_path / "s.toml", "--out", mine, "--quiet")
-    assert code == 2 and "--force" in err and "results" in err
-    assert (mine / "notes.txt").read_text() == "my notes"
-    assert (mine / "sub" / "data.csv").read_text() == "1,2,3\n"
-    assert tree(mine) == {"notes.txt", "sub", "sub/data.csv"}
-
-
-@pytest.mark.slow
-def test_railride_output_is_replaced_and_force_replaces_a_user_folder(
-    tmp_path, capsys, monkeypatch
-):
-    """A folder railride wrote (marker inside) is replaced by the next run; --force
-    replaces any other; the marker is written each time."""
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "s.toml").write_text(SCENARIO)
-    out = tmp_path / "out"
-    assert railride(capsys, "run", tmp_path / "s.toml", "--out", out, "--quiet")[0] == 0
-    assert (out / ".railride-output").is_file() and (out / "summary.json").is_file()
-    (out / "stale.txt").write_text("from before")
-    assert railride(capsys, "run", tmp_path / "s.toml", "--out", out, "--quiet")[0] == 0
-    assert not (out / "stale.txt").exists() and (out / "summary.json").is_file()
-    mine = tmp_path / "mine"
-    mine.mkdir()
-    (mine / "notes.txt").write_text("x")
-    code, _, err = railride(capsys, "run", tmp_path / "s.toml", "--out", mine, "--quiet", "--force")
-    assert code == 0, err
-    assert not (mine / "notes.txt").exists() and (mine / ".railride-output").is_file()
-
-
-def test_force_never_writes_over_the_inputs_folder(tmp_path, capsys, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    folder = tmp_path / "x"
-    folder.mkdir()
-    (folder / "s.toml").write_text(SCENARIO)
-    code, _, err = railride(capsys, "run", folder / "s.toml", "--out", folder, "--force")
-    assert code == 2 and "holds the input" in err
-    assert (folder / "s.toml").read_text() == SCENARIO
-
-
-def test_plot_folders_are_marked_and_refuse_user_folders(tmp_path, capsys, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "r.csv").write_text(GOOD_CSV)
-    plots = tmp_path / "plots"
-    code, _, err = railride(capsys, "comfort", tmp_path / "r.csv", "--plot", plots)
-    assert code == 0, err
-    assert tree(plots) == {
-        ".railride-output",
-        "spectra.png",
-        "continuous_comfort.png",
-        "weightings.png",
-    }
-    mine = tmp_path / "mine"
-    mine.mkdir()
-    (mine / "photo.png").write_bytes(b"png")
-    code, _, err = railride(capsys, "track", "jungang", "--plot", mine)
-    assert code == 2 and "--plot" in err and (mine / "photo.png").read_bytes() == b"png"
+    assert_refused(CASES[name], tmp_path, capsys, monkeypatch)
 
 
 def test_limits_are_raised_by_their_environment_variable(tmp_path, capsys, monkeypatch):
@@ -519,36 +356,6 @@ def test_limits_are_raised_by_their_environment_variable(tmp_path, capsys, monke
     # 2 cases x 1e7 steps x (2 outputs + 6 x 8 rail inputs + 2) records x 8 bytes
     assert "8.32e+03" in err
     assert not (tmp_path / "o").exists()
-
-
-def test_corrupt_part_file_is_rerun_with_a_warning(tmp_path, capsys, monkeypatch):
-    """A zero-byte part file (a study killed while writing) does not stop a resume: the
-    file is set aside, its cases run again, the table is complete."""
-    import pyarrow.parquet as pq
-
-    from railride.studies import execute, plan
-    from railride.studies.execute import cluster
-
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "s.toml").write_text(SCENARIO)
-    (tmp_path / "st.toml").write_text(STUDY + "[grid]\nspeeds = [20.0, 30.0]\n")
-    planned = plan(tmp_path / "st.toml")
-    out = tmp_path / "o"
-    with cluster(workers=1, processes=False) as client:
-        execute(planned, out, client)
-        parts = sorted((out / "parts").glob("*.parquet"))
-        parts[0].write_bytes(b"")
-        from rich.console import Console
-
-        console = Console(stderr=True, width=400)
-        outcome = execute(planned, out, client, console=console)
-    err = capsys.readouterr().err
-    assert "unreadable part file" in err and parts[0].name in err
-    assert outcome.ran >= 1 and outcome.failed == 0
-    table = pq.read_table(out / "results.parquet").to_pylist()
-    assert sorted(r["speed_m_s"] for r in table) == [20.0, 30.0]  # the grid replaces speeds
-    assert all(r["status"] == "ok" for r in table)
-    assert (out / "parts" / (parts[0].name + ".unreadable")).exists()
 
 
 def test_no_traceback_in_a_real_process(tmp_path):

@@ -1,18 +1,13 @@
 """Every command of the README's 'What you can do' table, run once as a user would, on a
 fresh `railride run` result: each exits 0 and what it writes or prints is read with a
 strict parser and checked against a value from outside the code (a paper's table, a
-closed form, the file it read)."""
+closed form, the file it read). The real-time commands: test_readme_commands_realtime.py."""
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import signal
-import subprocess
-import sys
-import time
-import urllib.request
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -20,13 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railride.realtime.link import free_port_block
+from helpers.commands import Server, railride, strict
 
 pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 G = 9.80665
-COVERED = {
+COVERED = {  # tested here and in test_readme_commands_realtime.py
     "run",
     "stability",
     "curving",
@@ -50,64 +45,6 @@ COVERED = {
     "contact",
     "frf",
 }
-
-
-def _strict(text: str):
-    """JSON with NaN or Infinity refused."""
-
-    def refuse(name):
-        raise ValueError(f"non-standard JSON constant {name}")
-
-    return json.loads(text, parse_constant=refuse)
-
-
-def railride(*args, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
-    done = subprocess.run(
-        [sys.executable, "-m", "railride", *map(str, args)],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
-    assert done.returncode == 0, f"railride {' '.join(map(str, args))}:\n{done.stderr[-3000:]}"
-    assert "Traceback" not in done.stderr
-    return done
-
-
-class Server:
-    """A `railride` command that serves HTTP until SIGTERM; its address from stderr."""
-
-    def __init__(self, args, cwd: Path, pattern: str):
-        self.log = cwd / f"{args[0]}.stderr"
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "railride", *map(str, args)],
-            cwd=cwd,
-            stdout=subprocess.DEVNULL,
-            stderr=open(self.log, "w"),
-        )
-        end = time.monotonic() + 120
-        while time.monotonic() < end:
-            match = re.search(pattern, self.log.read_text())
-            if match:
-                self.url = match.group(1)
-                return
-            assert self.proc.poll() is None, self.log.read_text()
-            time.sleep(0.2)
-        self.stop()
-        raise AssertionError(f"no address printed:\n{self.log.read_text()}")
-
-    def get(self, path: str) -> bytes:
-        with urllib.request.urlopen(self.url.rstrip("/") + path, timeout=30) as response:
-            assert response.status == 200
-            return response.read()
-
-    def stop(self) -> int:
-        self.proc.send_signal(signal.SIGTERM)
-        try:
-            return self.proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            return self.proc.wait()
 
 
 def test_the_table_lists_exactly_the_commands_tested():
@@ -143,7 +80,7 @@ def result(work) -> Path:
 def test_run(result):
     import xarray as xr
 
-    summary = _strict((result / "summary.json").read_text())
+    summary = strict((result / "summary.json").read_text())
     assert summary["speed_kmh"] == 115 and [r["strategy"] for r in summary["runs"]] == [
         "precedence",
         "nulling",
@@ -160,7 +97,7 @@ def test_run(result):
 
 
 def test_modes(work):
-    modes = _strict(railride("modes", "ttx", "--json", cwd=work).stdout)
+    modes = strict(railride("modes", "ttx", "--json", cwd=work).stdout)
     freqs = [m["frequency_hz"] for m in modes]
     assert freqs == sorted(freqs) and freqs[0] > 0
     assert all(0 < m["damping_ratio"] < 1 for m in modes)
@@ -197,13 +134,13 @@ def test_comfort(work):
         header="x,y,z",
         comments="",
     )
-    report = _strict(railride("comfort", "sine.csv", "--rate", 500, "--json", cwd=work).stdout)
+    report = strict(railride("comfort", "sine.csv", "--rate", 500, "--json", cwd=work).stdout)
     assert report["channels"]["z"]["a_w"] == pytest.approx(_wb(8.0) / math.sqrt(2), rel=0.01)
     assert report["channels"]["y"]["a_w"] == 0.0
 
 
 def test_track(work):
-    line = _strict(railride("track", "jungang", "--json", cwd=work).stdout)
+    line = strict(railride("track", "jungang", "--json", cwd=work).stdout)
     first = line["curves"][0]
     # seed 000 Table 4: curve 1, BTC km 206.405, ETC km 206.904, R = 400 m
     assert (first["btc_km"], first["etc_km"], first["radius_m"]) == pytest.approx(
@@ -213,7 +150,7 @@ def test_track(work):
 
 
 def test_curve(work):
-    out = _strict(
+    out = strict(
         railride("curve", "--radius", 400, "--cant", 90, "--speed", 115, "--json", cwd=work).stdout
     )
     v = 115 / 3.6
@@ -247,148 +184,22 @@ def test_viewer(result, work):
     )
     try:
         assert b"<html" in server.get("/").lower()
-        run = _strict(server.get("/api/run").decode())
-        assert run["summary"] == _strict((result / "summary.json").read_text())
+        run = strict(server.get("/api/run").decode())
+        assert run["summary"] == strict((result / "summary.json").read_text())
         png = server.get(f"/files/{run['images'][0]}")
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
-        series = _strict(server.get("/api/series?name=floor_ay").decode())
+        series = strict(server.get("/api/series?name=floor_ay").decode())
         assert len(series["series"]) == 2
-    finally:
-        assert server.stop() in (0, 130, -signal.SIGTERM)
-
-
-def test_gui(work):
-    listen = free_port_block(1)
-    server = Server(
-        ["gui", "--listen", f"127.0.0.1:{listen}", "--http", "127.0.0.1:0"],
-        work,
-        r"gui: operator GUI at (http://\S+/) ",
-    )
-    try:
-        assert b"<html" in server.get("/").lower()
-        config = _strict(server.get("/api/config").decode())
-        assert config["settings"]["line"] == "jungang" and config["can_restart"] is False
     finally:
         assert server.stop() in (0, 130, -signal.SIGTERM)
 
 
 def test_motion(result, work):
     railride("motion", "--replay", result, "--quiet", cwd=work)
-    summary = _strict((result / "motion" / "motion.json").read_text())
+    summary = strict((result / "motion" / "motion.json").read_text())
     assert summary["strategy"] == "precedence" and summary["states"] == ["running"]
     railride("motion", "--workspace", "--out", "workspace", "--quiet", cwd=work)
-    assert _strict((work / "workspace" / "workspace.json").read_text())
-
-
-def test_simulator_record_replay_decode(work):
-    base = free_port_block(6)
-    done = railride(
-        "simulator",
-        "--no-gui",
-        "--autostart",
-        "--duration",
-        3,
-        "--record",
-        "cap.bin",
-        "--base-port",
-        base,
-        cwd=work,
-    )
-    summary = next(line for line in done.stdout.splitlines() if line.startswith("summary sim "))
-    sim = _strict(summary.split(" ", 2)[2])
-    assert sim["speed"] == pytest.approx(115 / 3.6)
-    assert sim["s_end"] - sim["s_start"] == pytest.approx(sim["speed"] * sim["sim_time"], rel=0.02)
-    recorded = railride("decode", "cap.bin", cwd=work).stdout.splitlines()
-    states = sum(" VEHICLE_STATE " in line for line in recorded)
-    assert states > 100
-    port = free_port_block(1)
-    recorder = subprocess.Popen(
-        [sys.executable, "-m", "railride", "record", "again.bin", "--bind", f"127.0.0.1:{port}"],
-        cwd=work,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        time.sleep(3.0)  # the recorder's import and bind
-        railride("replay", "cap.bin", "--to", f"127.0.0.1:{port}", "--pace", 10, cwd=work)
-        time.sleep(1.0)
-    finally:
-        recorder.send_signal(signal.SIGTERM)
-        recorder.wait(timeout=30)
-    again = railride("decode", "again.bin", cwd=work).stdout.splitlines()
-    assert sum(" VEHICLE_STATE " in line for line in again) == states
-
-
-def test_sim_and_tcu_alone(work):
-    base = free_port_block(2)
-    sim, tcu = f"127.0.0.1:{base}", f"127.0.0.1:{base + 1}"
-    node = subprocess.Popen(
-        [sys.executable, "-m", "railride", "tcu", "--bind", tcu, "--sim", sim],
-        cwd=work,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        done = railride("sim", "--bind", sim, "--tcu", tcu, "--duration", 2, cwd=work)
-    finally:
-        node.send_signal(signal.SIGTERM)
-        out, err = node.communicate(timeout=30)
-    assert node.returncode in (0, 130), err
-    commands = _strict(
-        next(line for line in out.splitlines() if line.startswith("summary tcu ")).split(" ", 2)[2]
-    )
-    sim_summary = _strict(
-        next(line for line in done.stdout.splitlines() if line.startswith("summary sim ")).split(
-            " ", 2
-        )[2]
-    )
-    assert commands["commands"] > 0 and sim_summary["timeouts"] == 0
-
-
-def _sim_summary(text: str) -> dict:
-    return _strict(
-        next(line for line in text.splitlines() if line.startswith("summary sim ")).split(" ", 2)[2]
-    )
-
-
-def test_operator(work):
-    """The dynamics server waits READY at the start; `railride operator start` drives off."""
-    moved = {}
-    for start in (False, True):
-        base = free_port_block(2)
-        sim = f"127.0.0.1:{base}"
-        node = subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "railride",
-                "sim",
-                "--bind",
-                sim,
-                "--tcu",
-                f"127.0.0.1:{base + 1}",
-                "--internal-tcu",
-                "--duration",
-                "8",
-            ],
-            cwd=work,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-        try:
-            time.sleep(4.0)  # imports, the line's tables, the first steps
-            if start:
-                railride("operator", "start", "--sim", sim, cwd=work)
-            out, err = node.communicate(timeout=120)
-        finally:
-            if node.poll() is None:
-                node.kill()
-        summary = _sim_summary(out)
-        moved[start] = summary["s_end"] - summary["s_start"]
-    assert moved[False] == 0.0  # READY: at rest until the operator starts the run
-    assert moved[True] > 1.0  # m: started, it drives off along the line
+    assert strict((work / "workspace" / "workspace.json").read_text())
 
 
 def test_contact(work):
@@ -396,7 +207,7 @@ def test_contact(work):
     benchmark's set-up): flange contact from 6.0–6.5 mm of lateral shift (Shackleton &
     Iwnicki 2008), Δr odd in y, and the equivalent conicity at 3 mm in the 0.1–0.25 that
     new S1002/UIC60 1:40 wheelsets are quoted with."""
-    out = _strict(railride("contact", "s1002", "60e1", "--json", cwd=work).stdout)
+    out = strict(railride("contact", "s1002", "60e1", "--json", cwd=work).stdout)
     assert 6.0 <= out["flange_contact_onset_mm"] <= 6.5
     y, dr = np.array(out["y_mm"]), np.array(out["rolling_radius_difference_mm"])
     assert np.interp(0.0, y, dr) == pytest.approx(0.0, abs=1e-6)
@@ -408,7 +219,7 @@ def test_contact(work):
 def test_frf(work):
     """At 0 Hz the car body follows the track's vertical level (|H| = 1: the quasi-static
     limit), and cross level does not move the centre of a symmetric car up or down."""
-    out = _strict(
+    out = strict(
         railride(
             "frf",
             "seed-001",
@@ -428,7 +239,7 @@ def test_frf(work):
 def test_stability(work):
     """Manchester V1 on S1002/60E1: the least-damped mode turns unstable between 320 and 360
     km/h (docs/validation.md: 343 km/h), and a limit cycle survives below that (subcritical)."""
-    out = _strict(
+    out = strict(
         railride(
             "stability",
             "manchester-v1",
@@ -450,7 +261,7 @@ def test_curving(work):
     """Manchester V1 on seed 000's curve (R 400 m, 90 mm, 115 km/h): the rails carry the
     vehicle's mass times the non-compensated 1.96 m/s² (44 482 kg), the leading wheelsets
     flange on the outer rail, and ΣY stays below Prud'homme's 10 kN + P/3."""
-    out = _strict(
+    out = strict(
         railride(
             "curving",
             "manchester-v1",
@@ -484,58 +295,3 @@ def test_fmu(work):
     causality = [v.get("causality") for v in root.iter("ScalarVariable")]
     assert causality.count("input") == 20
     assert causality.count("output") == 5  # the car body centre, floor above 2 bogies, 2 bogies
-
-
-def test_relay():
-    """`railride relay` as the README shows it, with every datagram duplicated (100 %) and
-    none lost: 10 datagrams sent through it arrive 20 times with their bytes unchanged, and
-    Ctrl-C prints the route's counters (as JSON) and exits 0."""
-    import socket
-
-    listen = free_port_block(2)
-    target = listen + 1
-    receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    receiver.bind(("127.0.0.1", target))
-    receiver.settimeout(0.2)
-    sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    relay = subprocess.Popen(
-        [sys.executable, "-m", "railride", "relay", "--route",
-         f"127.0.0.1:{listen}=127.0.0.1:{target}", "--delay", "2", "--duplicate", "100"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-    got: list[bytes] = []
-    try:
-        deadline = time.monotonic() + 60
-        while not got and time.monotonic() < deadline:  # until the relay is up
-            sender.sendto(b"probe", ("127.0.0.1", listen))
-            try:
-                got.append(receiver.recv(2048))
-            except TimeoutError:
-                pass
-        assert got, "the relay forwarded nothing"
-        time.sleep(0.5)
-        while True:  # the probes still in flight
-            try:
-                receiver.recv(2048)
-            except TimeoutError:
-                break
-        payloads = [f"datagram {i}".encode() for i in range(10)]
-        for p in payloads:
-            sender.sendto(p, ("127.0.0.1", listen))
-        got = []
-        while True:
-            try:
-                got.append(receiver.recv(2048))
-            except TimeoutError:
-                break
-    finally:
-        relay.send_signal(signal.SIGINT)
-        stdout, stderr = relay.communicate(timeout=30)
-        sender.close()
-        receiver.close()
-    assert sorted(got) == sorted(payloads * 2)
-    assert relay.returncode == 0, stderr
-    line = next(x for x in stdout.splitlines() if x.startswith("summary relay "))
-    (route,) = json.loads(line.removeprefix("summary relay "))["routes"]
-    assert route["dropped"] == 0 and route["duplicated"] == route["received"] >= 10
-    assert route["sent"] == 2 * route["received"]

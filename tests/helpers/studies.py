@@ -26,6 +26,14 @@ body = "car_body"
 
 SCENARIO = bump_scenario()
 
+# the smallest study of SCENARIO saved beside it as s.toml
+STUDY = """
+name = "study"
+scenario = "s.toml"
+[metrics]
+peak = "channels.car_body_centre_displacement.peak"
+"""
+
 METRICS = """
 [metrics]
 wz = "channels.car_body_centre_acceleration.sperling.per_line_seed001"

@@ -1,5 +1,6 @@
 """Running studies on Dask: the table equals direct runs, resuming redoes nothing, failures
-are recorded, a killed worker's task is retried, outputs are written atomically."""
+are recorded, a killed worker's task is retried, a corrupt part file is run again, outputs
+are written atomically."""
 
 import functools
 import math
@@ -11,6 +12,7 @@ import cloudpickle
 import pyarrow.parquet as pq
 import pytest
 import xarray as xr
+from rich.console import Console
 
 from railride.scenario.curving import load_scenario as curving_load
 from railride.scenario.curving import run as curving_run
@@ -21,7 +23,7 @@ from railride.studies import cluster, execute, plan, store
 from railride.studies.task import run_task
 from railride.vehicles import load
 
-from helpers.studies import SWEEP
+from helpers.studies import SCENARIO, STUDY, SWEEP
 
 
 def _table(outcome):
@@ -178,3 +180,26 @@ floor_steady = "table_6.floor_steady_m_s2"
         direct = curving_summary(curving_run(spec, source, vehicle=vehicle))["runs"][0]
         assert row["floor_steady"] == direct["table_6"]["floor_steady_m_s2"]
     assert rows[0]["floor_steady"] != rows[1]["floor_steady"]  # the override acted
+
+
+def test_corrupt_part_file_is_rerun_with_a_warning(tmp_path, capsys, monkeypatch):
+    """A zero-byte part file (a study killed while writing) does not stop a resume: the
+    file is set aside, its cases run again, the table is complete."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.toml").write_text(SCENARIO)
+    (tmp_path / "st.toml").write_text(STUDY + "[grid]\nspeeds = [20.0, 30.0]\n")
+    planned = plan(tmp_path / "st.toml")
+    out = tmp_path / "o"
+    with cluster(workers=1, processes=False) as client:
+        execute(planned, out, client)
+        parts = sorted((out / "parts").glob("*.parquet"))
+        parts[0].write_bytes(b"")
+        console = Console(stderr=True, width=400)
+        outcome = execute(planned, out, client, console=console)
+    err = capsys.readouterr().err
+    assert "unreadable part file" in err and parts[0].name in err
+    assert outcome.ran >= 1 and outcome.failed == 0
+    table = pq.read_table(out / "results.parquet").to_pylist()
+    assert sorted(r["speed_m_s"] for r in table) == [20.0, 30.0]  # the grid replaces speeds
+    assert all(r["status"] == "ok" for r in table)
+    assert (out / "parts" / (parts[0].name + ".unreadable")).exists()
