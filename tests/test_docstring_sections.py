@@ -23,11 +23,8 @@ DOCS_API = Path(__file__).resolve().parents[1] / "docs" / "api"
 PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per package or module
 
 TO_DO = [  # modules whose public functions and classes still lack these sections
-    # being edited by other changes at the time (their owners write the sections)
-    "railride.scenario.run",
-    # its sections would take it past 500 lines: to be split first
-    "railride.track.irregularities",
     # their sections would take them past 500 lines: to be split first
+    "railride.track.irregularities",
     "railride.gui.dome",
     "railride.gui.gateway",
 ]
