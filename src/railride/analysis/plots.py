@@ -97,6 +97,19 @@ def psd(path: Path, f, spectra: dict, title: str, unit: str) -> Path:
     return path
 
 
+# Figure fractions of the loop figure's panels, fixed: room for the tick labels, the titles and
+# the legends outside the axes, which `tight_layout` and a tight bounding box measured on every
+# call (each a drawing of every log tick) [R: fitted by eye to the labels drawn here].
+LOOP_LAYOUT = {
+    "left": 0.06,
+    "right": 0.82,
+    "bottom": 0.18,
+    "top": 0.89,
+    "wspace": 0.18,
+    "hspace": 0.3,
+}
+
+
 def loop(path: Path, f, loops: dict, title: str) -> Path:
     """Bode (|L| in dB, phase in deg) and Nyquist diagrams of open loops, with −1 and the
     unit circle marked; legends outside the axes.
@@ -120,7 +133,7 @@ def loop(path: Path, f, loops: dict, title: str) -> Path:
     plt = _pyplot()
     f = np.asarray(f, dtype=float)
     fig = plt.figure(figsize=(13, 6))
-    grid = fig.add_gridspec(2, 2, width_ratios=(1.2, 1.0))
+    grid = fig.add_gridspec(2, 2, width_ratios=(1.2, 1.0), **LOOP_LAYOUT)
     mag = fig.add_subplot(grid[0, 0])
     ph = fig.add_subplot(grid[1, 0], sharex=mag)
     ny = fig.add_subplot(grid[:, 1])
@@ -153,10 +166,9 @@ def loop(path: Path, f, loops: dict, title: str) -> Path:
     ny.set_title(f"Nyquist, the region round −1 (|Re L|, |Im L| ≤ {reach:g})", fontsize=9)
     for ax in (mag, ph, ny):
         ax.grid(True, which="both", alpha=0.3)
-    ph.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=4)
+    ph.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=4)
     ny.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

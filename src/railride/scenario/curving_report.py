@@ -400,7 +400,11 @@ def plot_lateral(result, path: Path) -> None:
 
     km = result.line.km(result.s_car)
     rows = 2 if result.tilting else 1
-    fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(12, 3.6 * rows + 0.8), squeeze=False)
+    height = 3.6 * rows + 0.8  # in
+    fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(12, height), squeeze=False)
+    fig.subplots_adjust(  # fixed: room for the titles, tick labels and the legends on the right
+        left=0.065, right=0.78, bottom=0.55 / height, top=1.0 - 0.65 / height, hspace=0.15
+    )
     axes = axes[:, 0]
     fig.suptitle(
         f"{result.scenario.name}: {Path(result.scenario.vehicle).stem} on {result.line.name} "
@@ -445,6 +449,5 @@ def plot_lateral(result, path: Path) -> None:
     for ax in axes:
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110)
     plt.close(fig)
