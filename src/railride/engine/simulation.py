@@ -20,7 +20,11 @@ from railride.engine.discretize import DiscreteModel
 from railride.heap import keep_freed_memory
 from railride.jit import COMPILED, njit
 
-MODAL_CONDITION_LIMIT = 1e8  # above this cond₁(V), the modal path loses digits: recur instead
+# Above this cond₁(V) the modal path loses digits: recur instead. Its error grows about as
+# cond²·ε, not cond·ε: a critically damped oscillator at dt = 1 ms (cond₁ 4e7) was off by
+# 1.5e-3 relative under a 1e8 limit (tests/engine/test_modal_limits.py); the vehicle
+# models have cond₁ 780–7.7e3 at 1 ms
+MODAL_CONDITION_LIMIT = 1e5
 CHUNK_BYTES = 64 * 2**20  # bound on the modal work array of a block of samples
 BLOCK_BYTES = 4 * 2**20  # bound on a block of inputs asked for, and on a free-response chunk
 # One recursive filter per mode beats a time loop over all (cases × modes) below this size
