@@ -12,7 +12,7 @@ from scipy.signal import dlsim
 from railride.engine import StateSpace, discretize, simulate
 from railride.engine import simulation as engine_simulation
 from railride.engine.discretize import DiscreteModel
-from tests.engine.test_engine_closed_forms import oscillator
+from tests.engine.test_engine_closed_forms import oscillator, step_response
 
 
 def by_hand(Phi, Gamma, C, dt=1.0):
@@ -34,12 +34,21 @@ def cond_1(delta):
     return (1.0 + delta) / s * (1.0 + s) / delta
 
 
-def triangular(condition):
-    """The model of `cond_1` with cond₁(V) = ``condition``: μ1 = 0.99, y = ξ1."""
-    delta = brentq(lambda d: cond_1(d) - condition, 1e-14, 1.0, xtol=1e-300, rtol=1e-15)
-    mu1 = 0.99
-    Phi = np.array([[mu1, 1.0], [0.0, mu1 - delta]])
-    return by_hand(Phi, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]])), mu1, mu1 - delta
+def triangular(condition, turn=0.0):
+    """The model of `cond_1` (μ1 = 0.99, y = ξ1) in coordinates turned by ``turn`` (rad),
+    ξ' = R ξ, with cond₁(V) = ``condition``: the same outputs from ξ0' = R ξ0. Turned by
+    π/4, ‖V‖₁ is √2 (eigenvectors near (1, 1)/√2) instead of 1."""
+    R = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+
+    def model(delta):
+        Phi = np.array([[0.99, 1.0], [0.0, 0.99 - delta]])
+        return by_hand(R @ Phi @ R.T, R @ [[0.0], [1.0]], np.array([[1.0, 0.0]]) @ R.T)
+
+    def excess(delta):  # numpy's cond₁ of its own eigenvectors: the hand formula at turn 0
+        return np.linalg.cond(np.linalg.eig(model(delta).Phi)[1], 1) - condition
+
+    delta = brentq(excess, 1e-14, 1.0, xtol=1e-300, rtol=1e-12)
+    return model(delta), 0.99, 0.99 - delta, R
 
 
 def triangular_free(mu1, mu2, a, b, k):
@@ -49,19 +58,21 @@ def triangular_free(mu1, mu2, a, b, k):
     return mu1**k * (a - b * np.expm1(k * np.log1p(-delta / mu1)) / delta)
 
 
+@pytest.mark.parametrize("turn", [0.0, np.pi / 4])
 @pytest.mark.parametrize("side", [0.9, 1.1])
-def test_both_sides_of_the_condition_limit(side):
+def test_both_sides_of_the_condition_limit(side, turn):
     """cond₁(V) = 0.9× the limit: "modal" is taken and agrees with the closed form and dlsim;
-    1.1×: "modal" is refused and "auto" recurs to the same answers. The 2-norm or Frobenius
-    norm of V or V⁻¹ differs from the 1-norm by √2 here, so either would put 0.9× or 1.1×
+    1.1×: "modal" is refused and "auto" recurs to the same answers. Unturned, the 2-norm or
+    Frobenius norm of V or V⁻¹ differs from the 1-norm by √2, and turned by π/4, ‖V‖₁ differs
+    from 1 by √2: a condition number in another norm, or without ‖V‖, would put 0.9× or 1.1×
     on the other side."""
-    model, mu1, mu2 = triangular(side * engine_simulation.MODAL_CONDITION_LIMIT)
-    # the hand formula against numpy's eigenvectors of the same Φ
-    condition = np.linalg.cond(np.linalg.eig(model.Phi)[1], 1)
-    assert condition == pytest.approx(side * engine_simulation.MODAL_CONDITION_LIMIT, rel=1e-6)
-    n, a, b = 800, 0.3, -0.2
+    model, mu1, mu2, R = triangular(side * engine_simulation.MODAL_CONDITION_LIMIT, turn)
+    if turn == 0.0:  # the hand formula of cond₁ against numpy's
+        limit = engine_simulation.MODAL_CONDITION_LIMIT
+        assert cond_1(mu1 - mu2) == pytest.approx(side * limit, rel=1e-9)
+    n, (a, b) = 800, R @ [0.3, -0.2]
     k = np.arange(n)
-    free = triangular_free(mu1, mu2, a, b, k)
+    free = triangular_free(mu1, mu2, 0.3, -0.2, k)
     u = np.sin(0.05 * k)[None, None, :300]  # forced for 300 samples, free after
     _, reference, _ = dlsim(
         (model.Phi, model.Gamma, model.C, model.D, 1.0), np.pad(u[0, 0], (0, n - 300)), x0=[a, b]
@@ -114,19 +125,44 @@ def test_a_critically_damped_oscillator_recurs_to_its_closed_form(dt):
 
 
 def test_a_free_response_longer_than_the_kept_powers(monkeypatch):
-    """POWERS_BYTES set to 100 samples of one mode's powers: a free response of 100 samples
-    keeps them, one of 60 reuses them, one of 250 (with them kept) is computed in pieces
-    of 100 and they stay within the bound; each is the damped cosine's closed form."""
-    omega, zeta, dt, q0 = 6.0, 0.05, 0.02, 0.01
-    wd = omega * np.sqrt(1 - zeta**2)
-    system = oscillator(omega, zeta)
-    monkeypatch.setattr(engine_simulation, "POWERS_BYTES", 16 * 100)  # one mode of the pair
+    """Two oscillators side by side (two modes kept), POWERS_BYTES set to 100 samples of
+    their powers: a free response of 100 samples keeps exactly those, one of 60 reuses them,
+    one of 250 (with them kept) is computed in pieces of 100 and the kept ones stay within
+    the bound; each is the sum of the two damped cosines' closed forms."""
+    modes = ((6.0, 0.05, 0.01), (11.0, 0.1, -0.004))  # ω (rad/s), ζ, q0 (m)
+    A = np.zeros((4, 4))
+    A[:2, :2], A[2:, 2:] = (oscillator(omega, zeta).A for omega, zeta, _ in modes)
+    system = StateSpace(
+        A, np.zeros((4, 1)), np.array([[1.0, 0.0, 1.0, 0.0]]), np.zeros((1, 1)),
+        ("q1", "q1/dt", "q2", "q2/dt"), ("f:push",), ("zoh",), (),
+    )  # fmt: skip
+    x0 = [modes[0][2], 0.0, modes[1][2], 0.0]
+    bound = 16 * 2 * 100
+    monkeypatch.setattr(engine_simulation, "POWERS_BYTES", bound)
+    dt = 0.02
     model = discretize(system, dt)
     for n in (100, 60, 250, 100):
         t = np.arange(n) * dt
-        exact = (
+        exact = sum(
             q0 * np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t))
+            for omega, zeta, q0 in modes
+            for wd in [omega * np.sqrt(1 - zeta**2)]
         )
-        y = simulate(model, np.zeros((1, 1)), x0=[q0, 0.0], method="modal", n_samples=n)
+        y = simulate(model, np.zeros((1, 1)), x0=x0, method="modal", n_samples=n)
         np.testing.assert_allclose(y[0], exact, rtol=0, atol=1e-13)
-        assert engine_simulation._modal(model)._powers.nbytes <= 16 * 100
+        kept = engine_simulation._modal(model)._powers
+        assert kept.nbytes <= bound and kept.shape[1] == 100
+
+
+def test_more_cases_than_free_samples_in_rows_of_one(monkeypatch):
+    """BLOCK_BYTES so small that the free response is written one row at a time, with more
+    rows (7 cases) than free samples (3): every case is its amplitude times the oscillator's
+    response to a held unit force, s(t) − s(t − 40 dt) (closed form)."""
+    monkeypatch.setattr(engine_simulation, "BLOCK_BYTES", 1)
+    dt, n_on, n = 0.01, 40, 43
+    t = np.arange(n) * dt
+    amplitude = np.linspace(0.5, 1.5, 7)
+    u = amplitude[:, None, None] * np.ones((7, 1, n_on))
+    y = simulate(discretize(oscillator(), dt), u, n_samples=n)[:, 0]
+    exact = amplitude[:, None] * (step_response(t) - step_response(t - n_on * dt))
+    np.testing.assert_allclose(y, exact, rtol=0, atol=1e-12)

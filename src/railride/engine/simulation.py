@@ -23,7 +23,7 @@ from railride.jit import COMPILED, njit
 # Above this cond₁(V) the modal path loses digits: recur instead. Its error grows about as
 # cond²·ε, not cond·ε: a critically damped oscillator at dt = 1 ms (cond₁ 4e7) was off by
 # 1.5e-3 relative under a 1e8 limit (tests/engine/test_modal_limits.py); the vehicle
-# models have cond₁ 780–7.7e3 at 1 ms
+# models have cond₁ 780–1.1e4 at dt = 0.1–10 ms
 MODAL_CONDITION_LIMIT = 1e5
 CHUNK_BYTES = 64 * 2**20  # bound on the modal work array of a block of samples
 BLOCK_BYTES = 4 * 2**20  # bound on a block of inputs asked for, and on a free-response chunk
