@@ -29,7 +29,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     # its sections would take it past 500 lines: to be split first
     "railride.track.irregularities",
     # their sections would take them past 500 lines: to be split first
-    "railride.gui.dome",
     "railride.gui.gateway",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
