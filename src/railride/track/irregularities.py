@@ -1,6 +1,7 @@
 """Track irregularities: random profiles from spectra, measured profiles, sums of profiles
-(the discrete defects `Dip` and `Joint` are in `railride.track.defects`, reached from here
-too).
+(the discrete defects `Dip` and `Joint` are in `railride.track.defects`, the measured
+profiles in `railride.track.measured`, the sampled tables both random and measured ones
+read back in `railride.track.sampled`; all reached from here too).
 
 Every class here is a vertical rail profile in the sense of ``railride.track.profile``:
 ``vertical(s) -> (z_left, z_right)`` (m, z up), ``vertical_slope(s)`` (m/m) and
@@ -28,7 +29,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -36,11 +36,12 @@ import numpy.typing as npt
 
 from railride.errors import InputError
 from railride.track.defects import Dip, Joint
+from railride.track.measured import MeasuredProfile
 from railride.track.profile import Pair, RailProfile
+from railride.track.sampled import _Table, _TwoRail
 from railride.track.spectra import COMPONENTS, Spectrum, spectrum
-from railride.track.tables import numeric_columns, read_rows
 
-__all__ = [  # Dip and Joint (railride.track.defects) are reached from here too
+__all__ = [  # Dip, Joint (railride.track.defects), MeasuredProfile (.measured) reached from here
     "Dip",
     "Joint",
     "LateralProfile",
@@ -100,19 +101,65 @@ class ProfileSum:
         return left, right
 
     def vertical(self, s: npt.ArrayLike) -> Pair:
-        """Rail heights (m) at ``s`` (m): (left, right), summed."""
+        """Rail heights at ``s``: the members' heights summed.
+
+        Parameters
+        ----------
+        s : array_like, shape (n,)
+            Distances along the track (m).
+
+        Returns
+        -------
+        left, right : ndarray, shape (n,)
+            Heights of the left and right rails (m, z up).
+        """
         return self._sum("vertical", s, self.profiles)
 
     def vertical_slope(self, s: npt.ArrayLike) -> Pair:
-        """Rail slopes dz/ds (m/m) at ``s`` (m): (left, right), summed."""
+        """Rail slopes at ``s``: the members' slopes summed.
+
+        Parameters
+        ----------
+        s : array_like, shape (n,)
+            Distances along the track (m).
+
+        Returns
+        -------
+        left, right : ndarray, shape (n,)
+            Slopes dz/ds of the left and right rails (m/m).
+        """
         return self._sum("vertical_slope", s, self.profiles)
 
     def lateral(self, s: npt.ArrayLike) -> Pair:
-        """Rail lateral positions (m, y left) at ``s`` (m): (left, right), summed."""
+        """Rail lateral positions at ``s``: those of the members that are a `LateralProfile`,
+        summed (zero when none is).
+
+        Parameters
+        ----------
+        s : array_like, shape (n,)
+            Distances along the track (m).
+
+        Returns
+        -------
+        left, right : ndarray, shape (n,)
+            Lateral positions of the left and right rails (m, y left).
+        """
         return self._sum("lateral", s, [p for p in self.profiles if isinstance(p, LateralProfile)])
 
     def lateral_slope(self, s: npt.ArrayLike) -> Pair:
-        """Their slopes dy/ds (m/m) at ``s`` (m)."""
+        """Rail lateral slopes at ``s``: those of the members that are a `LateralProfile`,
+        summed (zero when none is).
+
+        Parameters
+        ----------
+        s : array_like, shape (n,)
+            Distances along the track (m).
+
+        Returns
+        -------
+        left, right : ndarray, shape (n,)
+            Slopes dy/ds of the left and right rails (m/m).
+        """
         return self._sum(
             "lateral_slope", s, [p for p in self.profiles if isinstance(p, LateralProfile)]
         )
@@ -132,105 +179,26 @@ class ProfileSum:
         return (min(p[0] for p in extents), max(p[1] for p in extents))
 
 
-class _Table:
-    """A sampled signal read back by cubic Hermite interpolation of values and slopes.
-
-    Each interval stores its cubic in t = (s − s_i)/h (monomial form, one gather per
-    coefficient). Uniform with ``period``: periodic, index arithmetic. Otherwise a sorted
-    search; outside the samples the end value is held with zero slope."""
-
-    def __init__(
-        self, s: np.ndarray, values: np.ndarray, slopes: np.ndarray, period: float | None = None
-    ):
-        self.s, self.v, self.period = s, values, period
-        h = np.diff(s)
-        z0, z1, d0, d1 = values[:-1], values[1:], slopes[:-1] * h, slopes[1:] * h
-        self.c = (z0, d0, 3 * (z1 - z0) - 2 * d0 - d1, 2 * (z0 - z1) + d0 + d1)
-        self.inv_h = 1.0 / h
-        self.dx = float(h[0])  # the spacing, when uniform (``period``)
-
-    def _locate(self, s: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-        """Interval index, t in it, and (not periodic) whether s lies inside the samples."""
-        s = np.asarray(s, dtype=float)
-        if self.period:
-            q = (s - self.s[0]) / self.dx
-            fl = np.floor(q)
-            return (fl.astype(np.int64) % len(self.inv_h)), q - fl, None
-        i = np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.inv_h) - 1)
-        x = (s - self.s.take(i)) * self.inv_h.take(i)
-        return i, np.clip(x, 0.0, 1.0), (x >= 0.0) & (x <= 1.0)
-
-    def value(self, s: npt.ArrayLike) -> np.ndarray:
-        """The signal at ``s``."""
-        i, t, _ = self._locate(s)
-        c0, c1, c2, c3 = (c.take(i) for c in self.c)
-        return ((c3 * t + c2) * t + c1) * t + c0
-
-    def slope(self, s: npt.ArrayLike) -> np.ndarray:
-        """Its slope at ``s``; zero outside the samples (not periodic)."""
-        return self.value_and_slope(s)[1]
-
-    def value_and_slope(self, s: npt.ArrayLike) -> Pair:
-        """Value and slope at ``s`` from one search."""
-        i, t, inside = self._locate(s)
-        c0, c1, c2, c3 = (c.take(i) for c in self.c)
-        rate = (((3.0 * c3) * t + 2.0 * c2) * t + c1) * self.inv_h.take(i)
-        value = ((c3 * t + c2) * t + c1) * t + c0
-        return value, (rate if inside is None else rate * inside)
-
-
-class _TwoRail:
-    """Rails built from the four components (vertical, alignment, cross_level, gauge)."""
-
-    tables: dict[str, _Table]  # component name → its table (set by each subclass)
-
-    def _get(self, name: str, s: npt.ArrayLike, kind: str) -> np.ndarray:
-        table = self.tables.get(name)
-        if table is None:
-            return np.zeros(np.shape(s))
-        return table.value(s) if kind == "value" else table.slope(s)
-
-    def component(self, name: str, s: npt.ArrayLike) -> np.ndarray:
-        """The named component (m) at ``s`` (m); zero if not synthesised or measured."""
-        return self._get(name, s, "value")
-
-    def component_slope(self, name: str, s: npt.ArrayLike) -> np.ndarray:
-        """d(component)/ds (m/m) at ``s``."""
-        return self._get(name, s, "slope")
-
-    def component_and_slope(self, name: str, s: npt.ArrayLike) -> Pair:
-        """The named component (m) and its slope (m/m) at ``s``, from one search."""
-        table = self.tables.get(name)
-        if table is None:
-            return np.zeros(np.shape(s)), np.zeros(np.shape(s))
-        return table.value_and_slope(s)
-
-    def _pair(self, mean: str, diff: str, s: npt.ArrayLike, kind: str, sign: float) -> Pair:
-        a = self._get(mean, s, kind)
-        b = 0.5 * sign * self._get(diff, s, kind)
-        return a + b, a - b
-
-    def vertical(self, s: npt.ArrayLike) -> Pair:
-        """Rail heights (m) at ``s`` (m): z_v ∓ c/2, (left, right)."""
-        return self._pair("vertical", "cross_level", s, "value", -1.0)
-
-    def vertical_slope(self, s: npt.ArrayLike) -> Pair:
-        """Their slopes dz/ds (m/m)."""
-        return self._pair("vertical", "cross_level", s, "slope", -1.0)
-
-    def lateral(self, s: npt.ArrayLike) -> Pair:
-        """Rail lateral positions (m, y left) at ``s`` (m): y_a ± g/2, (left, right)."""
-        return self._pair("alignment", "gauge", s, "value", 1.0)
-
-    def lateral_slope(self, s: npt.ArrayLike) -> Pair:
-        """Their slopes dy/ds (m/m)."""
-        return self._pair("alignment", "gauge", s, "slope", 1.0)
-
-
 class RandomIrregularity(_TwoRail):
     """Random vertical profile, alignment, cross-level and gauge from one spectrum family
-    and level; build with :func:`synthesise`. ``spectra``, ``band`` (λ_min, λ_max in m),
-    ``seed``, ``period`` (m) and ``dx`` (m, the sampling step) describe it."""
+    and level; build with :func:`synthesise`.
+
+    Parameters
+    ----------
+    tables : dict of str to _Table
+        Component name (`railride.track.spectra.COMPONENTS`) → its periodic table of
+        values (m) and slopes (m/m) on the synthesis grid.
+    spectra : dict of str to Spectrum
+        Component name → the one-sided spectrum it was synthesised from.
+    band : tuple of 2 float
+        λ_min, λ_max (m): the wavelengths synthesised.
+    seed : int
+        Seed of the random phases.
+    period : float
+        Period of the record (m): it repeats after this distance.
+    dx : float
+        Sampling step of the synthesis grid (m).
+    """
 
     def __init__(
         self,
@@ -367,90 +335,3 @@ def synthesise(
         dz = np.fft.irfft(1j * omega * X, n=n)
         tables[name] = _Table(grid, np.append(z, z[0]), np.append(dz, dz[0]), period=period)
     return RandomIrregularity(tables, specs, (lam_min, lam_max), seed, period, dx)
-
-
-class MeasuredProfile(_TwoRail):
-    """Irregularities measured along s, read from CSV by :meth:`from_csv`."""
-
-    extent = None  # held at the end values beyond the samples
-
-    def __init__(self, tables: dict[str, _Table], spacing: float, source: str | None = None):
-        self.tables, self.source, self._spacing = tables, source, spacing
-
-    @property
-    def shortest_wavelength(self) -> float:
-        """Twice the largest sample spacing (m): the shortest wavelength the samples resolve."""
-        return 2.0 * self._spacing
-
-    @classmethod
-    def from_csv(cls, path: str | Path) -> MeasuredProfile:
-        """Read measured irregularities from a CSV file. Values are held at the ends
-        outside the measured range.
-
-        Parameters
-        ----------
-        path : str or Path
-            A CSV with a position column ``s_m`` (m) or ``km`` (km, from the first row)
-            and irregularities in mm: per rail (``z_left_mm``, ``z_right_mm``,
-            ``y_left_mm``, ``y_right_mm``) or as components (``vertical_mm``,
-            ``cross_level_mm``, ``alignment_mm``, ``gauge_mm``).
-
-        Returns
-        -------
-        MeasuredProfile
-            The components (m), values and slopes anywhere.
-
-        Raises
-        ------
-        InputError
-            Fewer than two rows, no position or irregularity column, positions that do
-            not increase, one rail of a pair, a component given twice, a non-number.
-        """
-        rows = read_rows(path)
-        header = set(rows[0]) if rows else set()
-        if len(rows) < 2:
-            raise InputError("need at least two rows of samples", source=str(path))
-        pos_key = "s_m" if "s_m" in header else "km" if "km" in header else None
-        if pos_key is None:
-            raise InputError(
-                "needs a position column 's_m' (m) or 'km' (km)", source=str(path), key="s_m"
-            )
-        s = numeric_columns(path, rows, [pos_key])[pos_key] * (1000.0 if pos_key == "km" else 1.0)
-        if pos_key == "km":
-            s = s - s[0]
-        if np.any(np.diff(s) <= 0):
-            bad = int(np.argmax(np.diff(s) <= 0)) + 2
-            raise InputError(
-                "positions must increase", source=str(path), key=f"row {bad}.{pos_key}"
-            )
-        comps: dict[str, np.ndarray] = {}
-        for pair, (a, b) in {
-            ("vertical", "cross_level"): ("z_left_mm", "z_right_mm"),
-            ("alignment", "gauge"): ("y_left_mm", "y_right_mm"),
-        }.items():
-            if a in header or b in header:
-                if not (a in header and b in header):
-                    raise InputError(
-                        f"give both {a} and {b}", source=str(path), key=a if a not in header else b
-                    )
-                col = numeric_columns(path, rows, [a, b])
-                left, right = col[a] / 1e3, col[b] / 1e3
-                if pair[0] == "vertical":
-                    comps.update(vertical=(left + right) / 2, cross_level=right - left)
-                else:
-                    comps.update(alignment=(left + right) / 2, gauge=left - right)
-        for name in COMPONENTS:
-            key = f"{name}_mm"
-            if key in header:
-                if name in comps:
-                    raise InputError(
-                        f"given twice (per rail and as {key})", source=str(path), key=key
-                    )
-                comps[name] = numeric_columns(path, rows, [key])[key] / 1e3
-        if not comps:
-            raise InputError(
-                "no irregularity columns; expected z_left_mm/z_right_mm, vertical_mm, …",
-                source=str(path),
-            )
-        tables = {name: _Table(s, v, np.gradient(v, s)) for name, v in comps.items()}
-        return cls(tables, float(np.max(np.diff(s))), source=str(path))
