@@ -26,8 +26,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     # being edited by other changes at the time (their owners write the sections)
     "railride.comfort.weighting_analog",
     "railride.scenario.run",
-    # their sections would take them past 500 lines: to be split first
-    "railride.gui.gateway",
 ]
 METHODS_TO_DO: list[str] = [  # and those whose public methods do
     "railride.comfort.weighting",  # being edited by another change

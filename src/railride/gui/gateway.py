@@ -13,7 +13,8 @@ receives and writes a run report at a stop or the end of the line
 (`railride.gui.export`).
 
 The HTTP side (pages, API, WebSocket, the access checks) is `railride.gui.web`; the
-operator's requests are `railride.gui.operator_requests`.
+operator's requests are `railride.gui.operator_requests`; the views and frames the gateway
+sends the browsers (run, configuration, status) are `railride.gui.gateway_views`.
 """
 
 from __future__ import annotations
@@ -23,26 +24,24 @@ import json
 import struct
 import sys
 import time
-from dataclasses import asdict, replace
+from dataclasses import replace
 from pathlib import Path
 
 from tornado.httpserver import HTTPServer
 
-from railride.control.tilt import STRATEGIES
-from railride.files import to_json
 from railride.gui.access import Access, clip
 from railride.gui.alarms import AlarmLog, Checks
 from railride.gui.clients import Client
 from railride.gui.commands import (
     Settings,
     allowed_folders,
-    run_table,
     scenario_choices,
     settings_command,
 )
 from railride.gui.context import build_context
 from railride.gui.dome import CalibrationFile, load_calibration
 from railride.gui.export import Outputs, write_report
+from railride.gui.gateway_views import GatewayViews
 from railride.gui.monitor import Monitor
 from railride.gui.web import application, serve_http
 from railride.realtime.link import Endpoint, Packet
@@ -55,8 +54,6 @@ from railride.realtime.protocol import (
     decode,
     decode_header,
 )
-from railride.track.linefile import shipped_lines
-from railride.vehicles import shipped as shipped_vehicles
 
 STATIC = Path(__file__).parent / "static"
 STATUS_PERIOD = 0.5  # s between status frames to the browsers
@@ -65,7 +62,7 @@ TYPE = struct.Struct("<H")  # the header's message type, at offset 6
 SEND_BUFFER = 64 * 1024  # bytes of kernel send buffer per browser (≈ 1 s of frames)
 
 
-class Gateway:
+class Gateway(GatewayViews):
     """Subscriber on ``listen`` (host, port); operator commands to ``targets``;
     MOTION_STATUS datagrams also relayed verbatim to ``relay`` (the recorder, which the
     motion node cannot address as well). ``restart(settings)`` (blocking, run in a
@@ -73,7 +70,36 @@ class Gateway:
     them (then only runtime settings can change). Line and vehicle files the browser
     names are read only from ``base`` (the scenario file's folder) and ``folders``. With
     ``key`` (bytes, `railride.realtime.link.read_key`) the gateway signs its commands and
-    drops datagrams without a valid tag, as every keyed node does (docs/security.md)."""
+    drops datagrams without a valid tag, as every keyed node does (docs/security.md).
+    Its views and frames to the browsers are `railride.gui.gateway_views.GatewayViews`.
+
+    Parameters
+    ----------
+    settings : railride.gui.commands.Settings
+        The operator's settings of the run (line, vehicle, tilt, speed, …).
+    base : Path or None
+        The scenario file's folder (its scenarios are offered too); None: none.
+    listen : tuple of (str, int)
+        Host and UDP port the gateway subscribes on.
+    targets : iterable of tuple of (str, int)
+        Where its OPERATOR_COMMANDs go (host, UDP port).
+    relay : iterable of tuple of (str, int), optional
+        Where MOTION_STATUS datagrams are relayed verbatim; default nowhere.
+    restart : callable or None, optional
+        ``restart(settings)``: restarts the processes (blocking); None: not owned.
+    platform : railride.motion.platform.Platform or None, optional
+        The motion platform (its lengths go to the browsers); None: none.
+    output : Path, optional
+        Folder of the recordings and run reports; default ``simulator-runs``.
+    log : callable, optional
+        Takes one line (str); default stderr.
+    folders : iterable of Path, optional
+        Further folders whose line and vehicle files a browser may name.
+    key : bytes or None, optional
+        The shared key of a keyed simulation; None: unkeyed.
+    dome : railride.gui.dome.CalibrationFile or None, optional
+        The dome's calibration; None: the shipped one (`railride.gui.dome.load_calibration`).
+    """
 
     def __init__(
         self,
@@ -215,23 +241,18 @@ class Gateway:
             self.send(settings_command(self.settings, bits))
 
     def send(self, command) -> None:
-        """An OPERATOR_COMMAND to the simulation (UDP, never blocks)."""
+        """An OPERATOR_COMMAND to the simulation (UDP, never blocks), to every target.
+
+        Parameters
+        ----------
+        command : railride.realtime.protocol.OperatorCommand
+            The command, stamped with the newest simulation time heard (s).
+        """
         t = self.monitor.latest["t"] if self.monitor.latest else 0.0
         self.link.send(command, self.targets, t)
         self.commands_sent += 1
 
     # ---- events: the run state and the simulator's presence ---------------------------
-    def run_view(self) -> dict:
-        """The run as the browsers show it: the dynamics server's state (None when it is
-        not heard) and whether it is heard."""
-        state = self.monitor.run_state
-        connected = self.monitor.alive("dynamics", time.monotonic()) and state is not None
-        return {
-            "state": state.name if connected and state is not None else None,
-            "connected": connected,
-            "t": self.monitor.latest["t"] if self.monitor.latest else None,
-        }
-
     def _run_events(self) -> None:
         """An event to every browser when the run state or the simulator's presence changes."""
         view = self.run_view()
@@ -287,111 +308,35 @@ class Gateway:
             }
         )
 
-    def recording_view(self) -> dict:
-        path = self.outputs.recording
-        return {
-            "on": path is not None,
-            "file": None if path is None else str(path),
-            "url": None if path is None else f"/files/{self.outputs.relative(path)}",
-        }
-
-    def post_log(self, entries: list[dict]) -> None:
-        """The alarm log's new or changed ``entries`` to every browser."""
-        for entry in entries:
-            self.event({"type": "log", "d": entry})
-
     def _check_alarms(self, status: dict) -> None:
         samples = list(self.monitor.history)[-300:]  # 6 s at 50 Hz
         conditions = self.checks.evaluate(status, samples, self.settings, time.monotonic())
         self.post_log(self.log_book.update(conditions, self.run_view()["t"]))
 
-    # ---- browser side ----------------------------------------------------------------
-    def _text(self, message: dict) -> str:
-        self.frames += 1
-        return to_json(message, separators=(",", ":"))
-
-    def stream(self, kind: str, message: dict) -> None:
-        """A snapshot to every browser (a newer one replaces one not yet sent)."""
-        if self.clients:
-            text = self._text(message)
-            for client in list(self.clients):
-                client.stream(kind, text)
-
-    def event(self, message: dict) -> None:
-        """A message every browser must get (`Client.event`)."""
-        if self.clients:
-            text = self._text(message)
-            for client in list(self.clients):
-                client.event(text)
-
-    def config(self) -> dict:
-        platform = None
-        if self.platform is not None:
-            g = self.platform.geometry
-            platform = {
-                "min_length": g.min_length,
-                "max_length": g.max_length,
-                "margin": g.margin,
-                "home_length": self.platform.home_length,
-            }
-        return {
-            "settings": asdict(self.settings),
-            "lines": shipped_lines(),
-            "vehicles": shipped_vehicles(),
-            "strategies": list(STRATEGIES),
-            "can_restart": self.restart_processes is not None,
-            "busy": self.busy,
-            "speed_max": self.context.speed_max,
-            "vehicle": self.context.vehicle,
-            "line_url": f"/api/line?g={self.context.generation}",
-            "platform": platform,
-            "run_end": self.context.run_end,
-            "run_table": run_table(),
-            "scenarios": list(self.choices),
-            "scenario_file": self.chosen,
-        }
-
-    def gateway_status(self) -> dict:
-        return {
-            "alive": True,
-            "uptime": round(time.monotonic() - self.start, 1),
-            "clients": len(self.clients),
-            "frames": self.frames,
-            "skipped": self.skipped_gone + sum(c.skipped for c in self.clients),
-            "events_waiting": max((c.waiting for c in self.clients), default=0),
-            "too_slow": self.too_slow,
-            "commands": self.commands_sent,
-            "errors": self.errors,
-            "udp_received": self.link.counters.received,
-            "udp_dropped": self.link.counters.dropped,
-            "udp_lost": self.link.counters.lost,
-        }
-
-    def status(self) -> dict:
-        views = [
-            {"fps": c.fps, "scale": c.scale, "delay_ms": c.delay_ms, "skipped": c.skipped}
-            for c in self.clients
-            if c.kind == "view"
-        ]
-        return self.monitor.status(time.monotonic(), self.gateway_status(), views)
-
-    def hello(self) -> dict:
-        return {
-            "type": "hello",
-            "config": self.config(),
-            "history": list(self.monitor.history),
-            "results": self.monitor.transitions.results,
-            "status": self.status(),
-            "run": self.run_view(),
-            "log": list(self.log_book.entries.values()),
-            "recording": self.recording_view(),
-        }
-
     # ---- serving ---------------------------------------------------------------------
     def listen(self, http, fallback: bool = False, token: str | None = None) -> tuple[str, int]:
-        """Bind HTTP on ``http`` (host, port; port 0 for any; see `serve_http` for
-        ``fallback`` and ``token``; the pages: `railride.gui.web.application`) and start reading UDP; the HTTP address bound (and
-        ``self.access``: address and token)."""
+        """Bind HTTP (the pages: `railride.gui.web.application`) and start reading UDP
+        and sending status; ``self.access`` holds the address bound and the token.
+
+        Parameters
+        ----------
+        http : tuple of (str, int)
+            Host and TCP port; port 0 for any free one.
+        fallback : bool, optional
+            Serve on a free port if ``http``'s is in use (`serve_http`).
+        token : str or None, optional
+            The access token (`railride.gui.access.Access.for_bind`).
+
+        Returns
+        -------
+        host, port : str, int
+            The HTTP address bound.
+
+        Raises
+        ------
+        InputError
+            The address cannot be bound (naming --http).
+        """
         self._server, self.access = serve_http(application(self), http, fallback, self.log, token)
         self._tasks += [
             asyncio.ensure_future(self._udp_loop()),
@@ -423,6 +368,8 @@ class Gateway:
             self.stream("status", {"type": "status", "d": status})
 
     def close(self) -> None:
+        """Stop: the loops, the HTTP server, every browser's socket, the recording (closed
+        as a complete file) and the UDP socket."""
         for task in self._tasks:
             task.cancel()
         if self._server is not None:

@@ -296,7 +296,7 @@ class Monitor:
         now : float
             Monotonic time (s).
         gateway : dict
-            The gateway's own counters (`railride.gui.gateway.Gateway.gateway_status`).
+            The gateway's own counters (`railride.gui.gateway_views.GatewayViews.gateway_status`).
         views : list of dict
             Per 3D view its ``fps``, ``scale``, ``delay_ms`` and ``skipped`` frames.
 
