@@ -22,12 +22,7 @@ from numpydoc.validate import Validator
 DOCS_API = Path(__file__).resolve().parents[1] / "docs" / "api"
 PACKAGES = sorted(p.stem for p in DOCS_API.glob("*.md"))  # one API page per package or module
 
-TO_DO = [  # modules whose public functions and classes still lack these sections
-    # their sections would take them past 500 lines: to be split first
-    "railride.track.irregularities",
-    "railride.gui.dome",
-    "railride.gui.gateway",
-]
+TO_DO: list[str] = []  # modules whose public functions and classes still lack these sections
 METHODS_TO_DO: list[str] = []  # and those whose public methods do
 
 
