@@ -65,6 +65,7 @@ nav:
       - railride.control: api/control.md
       - railride.contact: api/contact.md
       - railride.analysis: api/analysis.md
+      - railride.multibody: api/multibody.md
       - railride.scenario: api/scenario.md
       - railride.studies: api/studies.md
       - railride.vehicles: api/vehicles.md

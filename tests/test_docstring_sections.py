@@ -30,6 +30,19 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     # their sections would take them past 500 lines: to be split first
     "railride.gui.dome",
     "railride.gui.gateway",
+    # no API page until now (docs/api/multibody.md): sections still to write
+    "railride.multibody.analysis.curving",
+    "railride.multibody.analysis.linear",
+    "railride.multibody.analysis.ramp",
+    "railride.multibody.analysis.report",
+    "railride.multibody.analysis.ride",
+    "railride.multibody.analysis.ride_report",
+    "railride.multibody.dynamics.kernel",
+    "railride.multibody.dynamics.step",
+    "railride.multibody.dynamics.system",
+    "railride.multibody.guidance.tables",
+    "railride.multibody.vehicle.full",
+    "railride.multibody.vehicle.layout",
 ]
 METHODS_TO_DO: list[str] = []  # and those whose public methods do
 
@@ -38,8 +51,8 @@ def modules(package: str) -> list[str]:
     root = importlib.import_module(f"railride.{package}")
     if not hasattr(root, "__path__"):
         return [root.__name__]
-    return [root.__name__] + [
-        f"{root.__name__}.{info.name}" for info in pkgutil.iter_modules(root.__path__)
+    return [root.__name__] + [  # sub-packages too (railride.multibody.vehicle, ...)
+        info.name for info in pkgutil.walk_packages(root.__path__, f"{root.__name__}.")
     ]
 
 
