@@ -32,16 +32,9 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     "railride.gui.gateway",
     # no API page until now (docs/api/multibody.md): sections still to write
     "railride.multibody.analysis.curving",
-    "railride.multibody.analysis.linear",
-    "railride.multibody.analysis.ramp",
-    "railride.multibody.analysis.report",
     "railride.multibody.analysis.ride",
-    "railride.multibody.analysis.ride_report",
     "railride.multibody.dynamics.kernel",
-    "railride.multibody.dynamics.step",
     "railride.multibody.dynamics.system",
-    "railride.multibody.guidance.tables",
-    "railride.multibody.vehicle.full",
     "railride.multibody.vehicle.layout",
 ]
 METHODS_TO_DO: list[str] = []  # and those whose public methods do

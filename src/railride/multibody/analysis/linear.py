@@ -20,7 +20,19 @@ OSCILLATING = 1e-3  # rad/s: imaginary parts below this count as real roots
 
 @dataclass(frozen=True)
 class Stability:
-    """Per speed (m/s): the least-damped oscillating mode's eigenvalue; the crossing."""
+    """Per speed (m/s): the least-damped oscillating mode's eigenvalue; the crossing.
+
+    Attributes
+    ----------
+    speeds : ndarray, shape (m,)
+        Speeds of the grid (m/s).
+    least_damped : ndarray of complex, shape (m,)
+        The least-damped oscillating eigenvalue at each speed (1/s).
+    critical_speed : float
+        Linear critical speed (m/s), NaN if none in the range.
+    hunting_frequency : float
+        Frequency (Hz) of that mode at the critical speed, NaN if none.
+    """
 
     speeds: np.ndarray
     least_damped: np.ndarray  # complex, 1/s
@@ -28,9 +40,11 @@ class Stability:
     hunting_frequency: float  # Hz at the critical speed, NaN if none
 
     def damping_ratios(self) -> np.ndarray:
+        """Damping ratio −Re λ/|λ| of the least-damped mode at each speed, shape (m,)."""
         return -self.least_damped.real / np.abs(self.least_damped)
 
     def as_dict(self) -> dict:
+        """The result JSON-ready, in km/h, 1/s and Hz (NaN as None)."""
         return {
             "speeds_kmh": (self.speeds * 3.6).tolist(),
             "least_damped_real_per_s": self.least_damped.real.tolist(),
@@ -42,19 +56,58 @@ class Stability:
 
 
 def eigenvalues(dynamics: Dynamics, speed: float) -> np.ndarray:
-    """All eigenvalues (1/s) of the linearisation at ``speed`` (m/s)."""
+    """All eigenvalues (1/s) of the linearisation at ``speed`` (m/s).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The compiled vehicle.
+    speed : float
+        Speed (m/s).
+
+    Returns
+    -------
+    ndarray of complex, shape (len(state),)
+        Eigenvalues of the Jacobian at the centred state on straight track (1/s).
+    """
     return np.linalg.eigvals(dynamics.jacobian(speed))
 
 
 def least_damped(dynamics: Dynamics, speed: float) -> complex:
-    """The oscillating eigenvalue with the largest real part (positive imaginary part)."""
+    """The oscillating eigenvalue with the largest real part (positive imaginary part).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The compiled vehicle.
+    speed : float
+        Speed (m/s).
+
+    Returns
+    -------
+    complex
+        That eigenvalue (1/s).
+    """
     ev = eigenvalues(dynamics, speed)
     ev = ev[ev.imag > OSCILLATING]
     return complex(ev[np.argmax(ev.real)])
 
 
 def stability(dynamics: Dynamics, speeds) -> Stability:
-    """The least-damped mode at each speed (m/s) and where it becomes unstable."""
+    """The least-damped mode at each speed (m/s) and where it becomes unstable.
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The compiled vehicle.
+    speeds : array_like, shape (m,)
+        Increasing speeds (m/s).
+
+    Returns
+    -------
+    Stability
+        The modes and the linear critical speed (refined between grid speeds).
+    """
     speeds = np.asarray(speeds, dtype=float)
     modes = np.array([least_damped(dynamics, v) for v in speeds])
     critical, frequency = float("nan"), float("nan")

@@ -22,7 +22,23 @@ WINDOW = 0.5  # s: one amplitude per window (a few hunting cycles at 2–8 Hz)
 
 @dataclass(frozen=True)
 class Ramp:
-    """Amplitude (m) against speed (m/s) along the ramp, and the speed where it ends."""
+    """Amplitude (m) against speed (m/s) along the ramp, and the speed where it ends.
+
+    Attributes
+    ----------
+    speeds : ndarray, shape (m,)
+        Mean speed of each window (m/s), decreasing.
+    amplitudes : ndarray, shape (m,)
+        Largest wheelset lateral excursion in each window (m).
+    critical_speed : float
+        Nonlinear critical speed (m/s), NaN if the cycle never formed or never vanished.
+    threshold : float
+        Amplitude (m) that counts as hunting.
+    deceleration : float
+        Rate of the ramp (m/s²).
+    step : float
+        Integration step (s).
+    """
 
     speeds: np.ndarray
     amplitudes: np.ndarray
@@ -32,6 +48,7 @@ class Ramp:
     step: float  # s
 
     def as_dict(self) -> dict:
+        """The result JSON-ready, in km/h and mm (NaN as None)."""
         return {
             "speeds_kmh": (self.speeds * 3.6).tolist(),
             "amplitude_mm": (self.amplitudes * 1e3).tolist(),
@@ -55,7 +72,28 @@ def ramp_down(
     threshold: float = 5e-4,
 ) -> Ramp:
     """Hunt at ``start`` (m/s) for ``settle`` s from the disturbed state, then slow to ``end``
-    (m/s) at ``deceleration`` (m/s²); one amplitude per WINDOW."""
+    (m/s) at ``deceleration`` (m/s²); one amplitude per WINDOW.
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The compiled vehicle.
+    start, end : float
+        Speeds (m/s) at the start (above the linear critical speed) and end of the ramp.
+    deceleration : float
+        Rate of the ramp (m/s²).
+    settle : float
+        Time (s) at ``start`` before the ramp, for the limit cycle to form.
+    disturbance : float
+        Initial lateral displacement (m) of the leading wheelset.
+    threshold : float
+        Amplitude (m) that counts as hunting.
+
+    Returns
+    -------
+    Ramp
+        Amplitude against speed and the nonlinear critical speed.
+    """
     dt = min(choose_step(dynamics, end), choose_step(dynamics, start))
     every = max(1, int(round(0.01 / dt)))
     ys = [dynamics.index(f"{w}.y") for w in dynamics.wheelsets]

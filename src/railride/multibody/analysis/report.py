@@ -15,7 +15,22 @@ FILES = ("summary.json", "eigenvalues.csv", "ramp.csv", "least_damped.png", "bif
 
 
 def summary(name: str, linear: Stability, ramp: Ramp | None) -> dict:
-    """The study as one JSON-ready dict (km/h, Hz, mm)."""
+    """The study as one JSON-ready dict (km/h, Hz, mm).
+
+    Parameters
+    ----------
+    name : str
+        Vehicle name.
+    linear : Stability
+        Linearised stability against speed.
+    ramp : Ramp or None
+        The ramp-down, if one was run.
+
+    Returns
+    -------
+    dict
+        Keys "vehicle", "linear", "ramp".
+    """
     return {
         "vehicle": name,
         "linear": linear.as_dict(),
@@ -24,7 +39,24 @@ def summary(name: str, linear: Stability, ramp: Ramp | None) -> dict:
 
 
 def write(folder: Path, name: str, linear: Stability, ramp: Ramp | None) -> list[str]:
-    """Write the study's files into ``folder``; their names."""
+    """Write the study's files into ``folder``; their names.
+
+    Parameters
+    ----------
+    folder : Path
+        An existing folder.
+    name : str
+        Vehicle name (plot titles, summary).
+    linear : Stability
+        Linearised stability against speed.
+    ramp : Ramp or None
+        The ramp-down, if one was run (ramp.csv then holds the header only).
+
+    Returns
+    -------
+    list of str
+        The names of the files written (FILES).
+    """
     write_json(folder / "summary.json", {**summary(name, linear, ramp), "files": list(FILES)})
     d = linear.as_dict()
     _csv(

@@ -23,7 +23,20 @@ FILES = (
 
 
 def write(ride: Ride, out: Path) -> Path:
-    """Write the run's files into the folder ``out`` (replaced if railride wrote it)."""
+    """Write the run's files into the folder ``out`` (replaced if railride wrote it).
+
+    Parameters
+    ----------
+    ride : Ride
+        The run.
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    Path
+        ``out``, holding summary.json, timeseries.nc and the plots (FILES).
+    """
     with staged_folder(out) as staging:
         write_json(staging / "summary.json", {**ride.summary, "files": list(FILES)})
         dataset(ride).to_netcdf(staging / "timeseries.nc", engine="scipy")
@@ -32,7 +45,18 @@ def write(ride: Ride, out: Path) -> Path:
 
 
 def dataset(ride: Ride) -> xr.Dataset:
-    """The records, labelled: time, wheelset, side, coordinate."""
+    """The records, labelled: time, wheelset, side, coordinate.
+
+    Parameters
+    ----------
+    ride : Ride
+        The run.
+
+    Returns
+    -------
+    xarray.Dataset
+        Its time series in SI units (each variable's "units" attribute).
+    """
     d = ride.dynamics
     dims2 = ("time", "wheelset", "side")
     variables: dict[str, tuple] = {
@@ -80,7 +104,18 @@ def dataset(ride: Ride) -> xr.Dataset:
 
 
 def table(ride: Ride) -> Table:
-    """Comfort per floor point and the safety peaks per wheelset."""
+    """Comfort per floor point and the safety peaks per wheelset.
+
+    Parameters
+    ----------
+    ride : Ride
+        The run.
+
+    Returns
+    -------
+    rich.table.Table
+        The table for the terminal.
+    """
     s = ride.summary
     grid = Table(
         title=f"{s['vehicle']['name']} at {s['speed_km_h']:g} km/h, "

@@ -28,7 +28,29 @@ MIN_CURVATURE_RATIO = 0.05  # B ≥ this × A where a contact's lateral curvatur
 class Guidance:
     """Tables over an increasing uniform grid y (m): Δr (m), roll (rad), contact angles (rad),
     creep coefficients (N) at the normal load ``normal_ref`` (N); e0 (m) half the distance of
-    the contact points and r0 (m) the rolling radius, both of the centred wheelset."""
+    the contact points and r0 (m) the rolling radius, both of the centred wheelset.
+
+    Attributes
+    ----------
+    y : ndarray, shape (ny,)
+        Lateral displacement of the wheelset on the rails (m).
+    delta_r : ndarray, shape (ny,)
+        Rolling-radius difference left − right (m).
+    roll : ndarray, shape (ny,)
+        Wheelset roll (rad).
+    angle_left, angle_right : ndarray, shape (ny,)
+        Contact angles (rad).
+    f11_left, f22_left, f11_right, f22_right : ndarray, shape (ny,)
+        Kalker's longitudinal and lateral creep coefficients (N) at ``normal_ref``.
+    e0, r0 : float
+        Half the distance of the contact points and rolling radius, centred (m).
+    normal_ref : float
+        Normal load (N) of the coefficients.
+    friction : float
+        Friction coefficient μ.
+    f23_left, f23_right : ndarray, shape (ny,), or None
+        Lateral–spin coefficients (N·m); None: no spin term.
+    """
 
     y: np.ndarray
     delta_r: np.ndarray
@@ -47,7 +69,13 @@ class Guidance:
     f23_right: np.ndarray | None = None
 
     def packed(self) -> np.ndarray:
-        """(10, ny) array in the kernel's order (docs of dynamics/kernel.py)."""
+        """(10, ny) array in the kernel's order (docs of dynamics/kernel.py).
+
+        Returns
+        -------
+        ndarray, shape (10, ny)
+            The tables, f23 as zeros when None.
+        """
         none = np.zeros_like(self.y)
         return np.vstack(
             [
@@ -84,7 +112,38 @@ def from_profiles(
     under the static wheel load ``wheel_load`` (N), over ±y (m) up to the flange's steepest
     contact within y_max: beyond it a rigid wheelset would climb the flange, which the rail's
     lateral compliance replaces in the dynamics (``rail_lateral_stiffness``). ``spin``: with
-    Kalker's lateral–spin coefficient f23 (module docstring)."""
+    Kalker's lateral–spin coefficient f23 (module docstring).
+
+    Parameters
+    ----------
+    wheel, rail : str
+        Profile names or files.
+    inclination : float
+        Rail inclination (rad, 0: upright).
+    gauge : float
+        Track gauge (m).
+    flange_back : float
+        Flange-back spacing of the wheelset (m).
+    r0 : float
+        Nominal rolling radius (m).
+    y_max : float
+        Largest lateral displacement searched (m).
+    wheel_load : float
+        Static wheel load (N).
+    shear_modulus : float
+        Shear modulus of wheel and rail (Pa).
+    poisson : float
+        Poisson's ratio.
+    friction : float
+        Friction coefficient μ.
+    spin : bool
+        Whether to include f23.
+
+    Returns
+    -------
+    Guidance
+        The tables over ±y up to the flange's steepest contact.
+    """
     rail_profile = load(rail, "rail")
     track = Track(
         load(wheel, "wheel"),
@@ -139,7 +198,28 @@ def conical(
 ) -> Guidance:
     """A conical wheelset on knife-edge rails: Δr = 2λy, no roll, equal constant contact
     angles (no gravitational stiffness), constant creep coefficients (N): the classical
-    linear wheelset of Klingel and Wickens."""
+    linear wheelset of Klingel and Wickens.
+
+    Parameters
+    ----------
+    conicity : float
+        Equivalent conicity λ (rad).
+    e0, r0 : float
+        Half the distance of the contact points and rolling radius (m).
+    f11, f22 : float
+        Longitudinal and lateral creep coefficients (N).
+    normal_ref : float
+        Normal load (N) of the coefficients.
+    friction : float
+        Friction coefficient μ.
+    y_max : float
+        Half-width of the grid (m).
+
+    Returns
+    -------
+    Guidance
+        The tables.
+    """
     y = np.linspace(-y_max, y_max, 2 * int(round(y_max / GRID)) + 1)
     ones = np.ones_like(y)
     return Guidance(

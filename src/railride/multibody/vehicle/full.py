@@ -22,7 +22,13 @@ from railride.multibody.vehicle.layout import (
 
 
 def shipped() -> list[str]:
-    """Names of the full vehicles that ship with the package."""
+    """Names of the full vehicles that ship with the package.
+
+    Returns
+    -------
+    list of str
+        Sorted names (the files' stems).
+    """
     folder = resources.files("railride.multibody").joinpath("vehicles")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
@@ -65,7 +71,23 @@ def contact_guidance(c: Contact, wheel_load: float) -> Guidance:
 
 
 def path_of(name_or_path: str) -> Path:
-    """The file of a shipped full vehicle, of a shipped vehicle, or the path given."""
+    """The file of a shipped full vehicle, of a shipped vehicle, or the path given.
+
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped name or a file path.
+
+    Returns
+    -------
+    Path
+        The vehicle file.
+
+    Raises
+    ------
+    InputError
+        Neither a shipped name nor an existing file.
+    """
     from railride.vehicles import resolve
     from railride.vehicles import shipped as shipped_vehicles
 
@@ -85,7 +107,23 @@ def path_of(name_or_path: str) -> Path:
 
 
 def load(name_or_path: str) -> Dynamics:
-    """The dynamics of a full-vehicle file (errors name the file and the key)."""
+    """The dynamics of a full-vehicle file (errors name the file and the key).
+
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped name or a file path (``layout = "full-vehicle"``).
+
+    Returns
+    -------
+    Dynamics
+        The compiled vehicle.
+
+    Raises
+    ------
+    InputError
+        No such file, or a file of another layout.
+    """
     from railride.vehicles import load as load_vehicle
 
     path = path_of(name_or_path)
