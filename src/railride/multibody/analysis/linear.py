@@ -40,11 +40,24 @@ class Stability:
     hunting_frequency: float  # Hz at the critical speed, NaN if none
 
     def damping_ratios(self) -> np.ndarray:
-        """Damping ratio −Re λ/|λ| of the least-damped mode at each speed, shape (m,)."""
+        """Damping ratio −Re λ/|λ| of the least-damped mode at each speed.
+
+        Returns
+        -------
+        ndarray, shape (m,)
+            The ratios (negative: unstable).
+        """
         return -self.least_damped.real / np.abs(self.least_damped)
 
     def as_dict(self) -> dict:
-        """The result JSON-ready, in km/h, 1/s and Hz (NaN as None)."""
+        """The result JSON-ready.
+
+        Returns
+        -------
+        dict
+            Speeds (km/h), real parts (1/s), frequencies (Hz), damping ratios, the critical
+            speed (km/h) and hunting frequency (Hz), NaN as None.
+        """
         return {
             "speeds_kmh": (self.speeds * 3.6).tolist(),
             "least_damped_real_per_s": self.least_damped.real.tolist(),

@@ -48,7 +48,14 @@ class Ramp:
     step: float  # s
 
     def as_dict(self) -> dict:
-        """The result JSON-ready, in km/h and mm (NaN as None)."""
+        """The result JSON-ready.
+
+        Returns
+        -------
+        dict
+            Speeds and the critical speed (km/h, NaN as None), amplitudes and threshold (mm),
+            deceleration (m/s²), time step (s).
+        """
         return {
             "speeds_kmh": (self.speeds * 3.6).tolist(),
             "amplitude_mm": (self.amplitudes * 1e3).tolist(),
