@@ -37,7 +37,41 @@ NEUTRAL = 1e-6  # 1/s: eigenvalues this small are the neutral rest positions of 
 
 @dataclass(frozen=True)
 class Curving:
-    """Steady curving results (SI), one row per wheelset, columns (left, right) where paired."""
+    """Steady curving results (SI), one row per wheelset, columns (left, right) where paired.
+
+    Attributes
+    ----------
+    radius : float
+        Curve radius (m).
+    cant : float
+        Cant angle θ (rad).
+    speed : float
+        Speed (m/s).
+    y, q : ndarray, shape (nw, 2)
+        Lateral force Y of each wheel on its rail and its vertical load Q (N).
+    q0 : float
+        Static wheel load (N).
+    sum_y : ndarray, shape (nw,)
+        ΣY of each wheelset (N, towards the curve's outside).
+    prudhomme : float
+        Prud'homme's limit 10 kN + P/3 (N).
+    angle_of_attack : ndarray, shape (nw,)
+        Wheelset yaw against the local track tangent (rad).
+    lateral : ndarray, shape (nw,)
+        Wheelset lateral displacement on its rails (m).
+    steady : bool
+        Whether the run settled within MAX_SETTLE.
+    total_lateral : float
+        The rails' lateral force on the vehicle, towards the centre (N).
+    non_compensated : float
+        V²/R − g sin θ (m/s²).
+    settled_after : float
+        Time run before the forces were read (s).
+    slowest : complex
+        Least-damped eigenvalue of the linearisation about the end state (1/s).
+    slowest_dof : str
+        The coordinate that dominates that mode.
+    """
 
     radius: float
     cant: float  # rad
@@ -57,7 +91,13 @@ class Curving:
     slowest_dof: str  # the coordinate that dominates that mode
 
     def slowest_mode(self) -> dict:
-        """The least-damped mode as frequency (Hz), damping ratio, decay rate (1/s), dof."""
+        """The least-damped mode as frequency (Hz), damping ratio, decay rate (1/s), dof.
+
+        Returns
+        -------
+        dict
+            Keys "frequency_hz", "damping_ratio", "decay_rate_per_s", "dominant_coordinate".
+        """
         lam = self.slowest
         return {
             "frequency_hz": abs(lam.imag) / (2 * np.pi),
@@ -67,9 +107,23 @@ class Curving:
         }
 
     def y_over_q(self) -> np.ndarray:
+        """Y/Q of each wheel.
+
+        Returns
+        -------
+        ndarray, shape (nw, 2)
+            The derailment ratio Y/Q.
+        """
         return self.y / self.q
 
     def unloading(self) -> np.ndarray:
+        """Wheel unloading of each wheel.
+
+        Returns
+        -------
+        ndarray, shape (nw, 2)
+            ΔQ/Q0 = (Q0 − Q)/Q0.
+        """
         return (self.q0 - self.q) / self.q0
 
 
@@ -137,7 +191,22 @@ def wheel_quantities(dynamics: Dynamics, forces: np.ndarray):
     """(Y, Q, ΣY) from the kernel's wheel output (..., nw, 4): Y and Q (..., nw, 2) per
     wheel (left, right) as in the module docstring, with the quasi-static load transfer of
     the lateral force at rail level; ΣY (..., nw) the rails' lateral force on each wheelset
-    (+y, left), i.e. the wheelset's push on the track to the right (a left curve's outside)."""
+    (+y, left), i.e. the wheelset's push on the track to the right (a left curve's outside).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The vehicle (its guidance's r0 and e0).
+    forces : ndarray, shape (..., nw, 4)
+        Lateral forces of the rails on the left and right wheels (N, +y), wheel loads (N).
+
+    Returns
+    -------
+    Y, Q : ndarray, shape (..., nw, 2)
+        Lateral force of each wheel on its rail and vertical load (N).
+    sum_y : ndarray, shape (..., nw)
+        ΣY (N).
+    """
     left, right = forces[..., 0], forces[..., 1]
     g = dynamics.guidance
     transfer = g.r0 * (left + right) / (2 * g.e0)

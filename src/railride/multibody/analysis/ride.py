@@ -38,7 +38,34 @@ SLIDING = 2.0  # m: the sliding mean of Y/Q and ΣY
 
 @dataclass(frozen=True)
 class Ride:
-    """A run's records (SI, one row per sample) and its evaluation (``summary``)."""
+    """A run's records (SI, one row per sample) and its evaluation (``summary``).
+
+    Attributes
+    ----------
+    scenario : MultibodyScenario
+        The scenario run.
+    source : str
+        Its file.
+    dynamics : Dynamics
+        The vehicle.
+    time : ndarray, shape (s,)
+        Sample times (s).
+    coordinates : ndarray, shape (s, n)
+        The free coordinates (m, rad).
+    floor : dict of str to ndarray, shape (s,)
+        Lateral acceleration of each floor point (m/s²).
+    lateral_on_rails : ndarray, shape (s, nw)
+        Each wheelset against its track alignment (m).
+    y, q : ndarray, shape (s, nw, 2)
+        Lateral force of each wheel on its rail (towards that rail's field side) and its
+        vertical load (N).
+    sum_y : ndarray, shape (s, nw)
+        ΣY of each wheelset (N).
+    alignment : ndarray, shape (s,)
+        Track alignment under the leading wheelset (m).
+    summary : dict
+        The evaluation: comfort per floor point, safety peaks per wheelset.
+    """
 
     scenario: MultibodyScenario
     source: str
