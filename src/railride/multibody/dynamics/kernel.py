@@ -136,7 +136,29 @@ def derivative(
     wheel,
 ):
     """dx/dt of the full vehicle at time t (s) into ``dx``; each wheelset's lateral forces of
-    the rails on its left and right wheels and their vertical loads Q (N) into ``wheel``."""
+    the rails on its left and right wheels and their vertical loads Q (N) into ``wheel``.
+
+    Parameters
+    ----------
+    t : float
+        Time (s) from the start of the run (speed V0 + (dV/dt)·t).
+    x : ndarray, shape (2n + nz + nf,)
+        The state (q, q̇, z, s) of the module docstring.
+    dx : ndarray, shape (2n + nz + nf,)
+        Output: dx/dt.
+    minv, K, C, Kr, Cr, Rk, Rc, rr : ndarray
+        The linear suspension and the wheelset rolls' columns and rows (module docstring).
+    ws, wx, load : ndarray
+        Wheelsets' rows in q (int), distances behind the leading one (m), axle loads (N).
+    geo, tab, track : ndarray
+        Guidance and track scalars, guidance tables (10, ny), track alignment (2, ns).
+    Db, bx, bf, Dd, dmp, Df, fr : ndarray
+        Bump stops, series dampers, friction elements: rows and parameters.
+    lateral_mass, force : ndarray, shape (n,)
+        Mass on each lateral coordinate (kg), generalised force held constant (N, N·m).
+    wheel : ndarray, shape (nw, 4)
+        Output: lateral forces of the rails on the left and right wheels (N, +y), loads Q (N).
+    """
     n = minv.size
     q = x[:n]
     v = x[n : 2 * n]
@@ -221,13 +243,43 @@ def derivative(
 def rk4(x0, dt, steps, every, *args):
     """Classical fourth-order Runge–Kutta, ``steps`` steps of ``dt`` (s) from x0 at t = 0, on
     derivative(t, x, dx, *args); the state every ``every`` steps, the first row x0:
-    (steps // every + 1, x0.size)."""
+    (steps // every + 1, x0.size).
+
+    Parameters
+    ----------
+    x0 : ndarray, shape (m,)
+        Initial state (module docstring).
+    dt : float
+        Step (s).
+    steps, every : int
+        Number of steps; one row kept every ``every`` steps.
+    *args : ndarray
+        ``derivative``'s arguments after ``dx`` (``Dynamics.args``).
+
+    Returns
+    -------
+    ndarray, shape (steps // every + 1, m)
+        The states kept.
+    """
     return rk4_from(0.0, x0, dt, steps, every, *args)
 
 
 @njit(cache=True)
 def rk4_from(t0, x0, dt, steps, every, *args):
-    """``rk4`` from x0 at time t0 (s): a run continued in pieces."""
+    """``rk4`` from x0 at time t0 (s): a run continued in pieces.
+
+    Parameters
+    ----------
+    t0 : float
+        Time (s) of x0.
+    x0, dt, steps, every, *args
+        As ``rk4``.
+
+    Returns
+    -------
+    ndarray, shape (steps // every + 1, x0.size)
+        The states kept, the first row x0.
+    """
     m = x0.size
     out = np.empty((steps // every + 1, m))
     out[0] = x0
@@ -255,7 +307,26 @@ def rk4_from(t0, x0, dt, steps, every, *args):
 @njit(cache=True)
 def evaluate(times, states, n, *args):
     """At each (time, state) row: the n accelerations (s, n) and the wheel forces and loads
-    of ``derivative``'s ``wheel`` output (s, nw, 4)."""
+    of ``derivative``'s ``wheel`` output (s, nw, 4).
+
+    Parameters
+    ----------
+    times : ndarray, shape (s,)
+        Times (s).
+    states : ndarray, shape (s, m)
+        States at those times.
+    n : int
+        Number of free coordinates.
+    *args : ndarray
+        ``derivative``'s arguments after ``dx``, ``wheel`` last.
+
+    Returns
+    -------
+    acc : ndarray, shape (s, n)
+        Accelerations q̈ (m/s², rad/s²).
+    forces : ndarray, shape (s, nw, 4)
+        Wheel forces and loads (N).
+    """
     wheel = args[-1]
     acc = np.empty((times.size, n))
     forces = np.empty((times.size, wheel.shape[0], 4))
