@@ -26,7 +26,35 @@ JACOBIAN_STEP = 1e-7  # m, rad, m/s, rad/s: central differences of the linearisa
 
 @dataclass(frozen=True)
 class Dynamics:
-    """The arrays of kernel.derivative (its docstring names them) and their names."""
+    """The arrays of kernel.derivative (its docstring names them) and their names.
+
+    Attributes
+    ----------
+    name : str
+        Vehicle name.
+    dofs, labels : tuple of str, shape (n,)
+        The free coordinates ("body.y", ...) and their labels.
+    wheelsets : tuple of str, shape (nw,)
+        The wheelset bodies, leading first.
+    minv, K, C, Kr, Cr, Rk, Rc, rr, ws, wx, load : ndarray
+        The kernel's arrays of the same names (kernel module docstring; SI).
+    guidance : Guidance
+        The wheel–rail tables.
+    Db, bx, bf, Dd, dmp, Df, fr : ndarray
+        The kernel's bump stop, series damper and friction arrays.
+    track : ndarray, shape (2, ns)
+        Track alignment (m) and its slope, from ``track_start`` every ``track_step`` (m).
+    track_start, track_step : float
+        s0 and ds of the track table (m).
+    dampers, bumps, frictions : tuple of str
+        Names of the series dampers, bump stops and friction elements, in row order.
+    wall : float
+        Lateral rail stiffness beyond the guidance table (N/m).
+    lateral_mass : ndarray, shape (n,)
+        Mass on each lateral coordinate (kg, 0 elsewhere).
+    lead_x : float
+        Leading wheelset ahead of the car centre (m).
+    """
 
     name: str
     dofs: tuple[str, ...]
@@ -70,12 +98,39 @@ class Dynamics:
         return 2 * self.ndof + self.Dd.shape[0] + self.Df.shape[0]
 
     def index(self, dof: str) -> int:
+        """Position of a coordinate in q.
+
+        Parameters
+        ----------
+        dof : str
+            Its name, e.g. "wheelset_1.y".
+
+        Returns
+        -------
+        int
+            Its index in ``dofs``.
+        """
         return self.dofs.index(dof)
 
     def on_alignment(self, irregularity, length: float, step: float = 0.1) -> Dynamics:
         """The same vehicle on the alignment of ``irregularity`` (a ``railride.track``
         profile with ``component_and_slope``) over ``length`` m from the leading wheelset's
-        start, sampled every ``step`` m (cubic Hermite between the samples)."""
+        start, sampled every ``step`` m (cubic Hermite between the samples).
+
+        Parameters
+        ----------
+        irregularity : object
+            Has ``component_and_slope("alignment", s)`` → (m, slope) at distances s (m).
+        length : float
+            Distance run (m).
+        step : float
+            Sampling step (m).
+
+        Returns
+        -------
+        Dynamics
+            A copy with the track table set.
+        """
         start = -float(self.wx.max()) - step
         s = start + step * np.arange(int(np.ceil((length - start) / step)) + 2)
         value, slope = irregularity.component_and_slope("alignment", s)
@@ -92,7 +147,26 @@ class Dynamics:
     ) -> tuple:
         """The kernel's arguments after (t, x, dx) at ``speed`` (m/s), changing by
         −``deceleration`` (m/s²), in a curve of ``curvature`` (1/m) and ``cant`` (rad), with
-        the constant generalised ``force`` (N, N·m; shape (ndof,), default none)."""
+        the constant generalised ``force`` (N, N·m; shape (ndof,), default none).
+
+        Parameters
+        ----------
+        speed : float
+            Speed at t = 0 (m/s).
+        deceleration : float
+            Rate of slowing (m/s²).
+        curvature : float
+            Curvature κ (1/m, > 0 to the left).
+        cant : float
+            Cant angle θ (rad).
+        force : ndarray, shape (ndof,), optional
+            Generalised force held constant (N, N·m).
+
+        Returns
+        -------
+        tuple of ndarray
+            ``kernel.derivative``'s arguments after ``dx``, ``wheel`` (nw, 4) last.
+        """
         g = self.guidance
         geo = np.array(
             [
@@ -140,7 +214,20 @@ class Dynamics:
         )
 
     def rhs(self, speed: float, deceleration: float = 0.0):
-        """f(t, x) → dx/dt (the compiled kernel) for scipy's solve_ivp."""
+        """f(t, x) → dx/dt (the compiled kernel) for scipy's solve_ivp.
+
+        Parameters
+        ----------
+        speed : float
+            Speed at t = 0 (m/s).
+        deceleration : float
+            Rate of slowing (m/s²).
+
+        Returns
+        -------
+        callable
+            f(t (s), x (nstate,)) → dx/dt (nstate,).
+        """
         args = self.args(speed, deceleration)
 
         def f(t, x):
@@ -159,7 +246,30 @@ class Dynamics:
         every: int = 1,
         deceleration: float = 0.0,
     ):
-        """(t, states) by compiled RK4 at the fixed step dt (s), a state every ``every`` steps."""
+        """(t, states) by compiled RK4 at the fixed step dt (s), a state every ``every`` steps.
+
+        Parameters
+        ----------
+        x0 : array_like, shape (nstate,)
+            Initial state.
+        speed : float
+            Speed at t = 0 (m/s).
+        duration : float
+            Time run (s).
+        dt : float
+            Step (s).
+        every : int
+            One state kept every ``every`` steps.
+        deceleration : float
+            Rate of slowing (m/s²).
+
+        Returns
+        -------
+        t : ndarray, shape (k,)
+            Times of the states (s), from 0.
+        states : ndarray, shape (k, nstate)
+            The states, the first x0.
+        """
         steps = int(round(duration / dt))
         out = kernel.rk4(
             np.asarray(x0, dtype=float), dt, steps, every, *self.args(speed, deceleration)
@@ -168,7 +278,22 @@ class Dynamics:
 
     def wheel_forces(self, x, speed: float, curvature: float = 0.0, cant: float = 0.0):
         """(nw, 4): lateral forces of the rails on the left and right wheels (N, +y) and the
-        wheel loads Q (N) of each wheelset at state x."""
+        wheel loads Q (N) of each wheelset at state x.
+
+        Parameters
+        ----------
+        x : array_like, shape (nstate,)
+            The state.
+        speed : float
+            Speed (m/s).
+        curvature, cant : float
+            Curvature (1/m) and cant angle (rad) of the frame.
+
+        Returns
+        -------
+        ndarray, shape (nw, 4)
+            Left and right lateral forces (N, +y), left and right loads Q (N).
+        """
         args = self.args(speed, 0.0, curvature, cant)
         kernel.derivative(0.0, np.asarray(x, dtype=float), np.empty(self.nstate), *args)
         return args[-1].copy()
@@ -177,7 +302,22 @@ class Dynamics:
         self, speed: float, x=None, curvature: float = 0.0, cant: float = 0.0
     ) -> np.ndarray:
         """∂f/∂x at state ``x`` (default the centred state, 0) in a curve of ``curvature``
-        (1/m) and ``cant`` (rad), default straight track (central differences)."""
+        (1/m) and ``cant`` (rad), default straight track (central differences).
+
+        Parameters
+        ----------
+        speed : float
+            Speed (m/s).
+        x : array_like, shape (nstate,), optional
+            The state linearised about.
+        curvature, cant : float
+            Curvature (1/m) and cant angle (rad).
+
+        Returns
+        -------
+        ndarray, shape (nstate, nstate)
+            ∂(dx/dt)/∂x (SI).
+        """
         args = self.args(speed, 0.0, curvature, cant)
         x = np.zeros(self.nstate) if x is None else np.asarray(x, dtype=float)
         plus, minus = np.empty(x.size), np.empty(x.size)
@@ -191,7 +331,18 @@ class Dynamics:
         return A
 
     def state(self, values: dict[str, float]) -> np.ndarray:
-        """A state with the named coordinates set, e.g. {"wheelset_1.y": 0.003}."""
+        """A state with the named coordinates set, e.g. {"wheelset_1.y": 0.003}.
+
+        Parameters
+        ----------
+        values : dict of str to float
+            Coordinate name → displacement (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (nstate,)
+            The state, zero elsewhere.
+        """
         x = np.zeros(self.nstate)
         for key, value in values.items():
             x[self.index(key)] = value
@@ -218,7 +369,34 @@ def build(
     damper's (k_series, c, v_blow-off, c_beyond); ``series`` more such dampers along any axis
     with their own parameters (the air springs' orifice branches); ``frictions`` friction
     elements along an axis with (stick stiffness N/m, sliding force N); ``wall`` the lateral
-    rail stiffness (N/m) beyond the guidance table."""
+    rail stiffness (N/m) beyond the guidance table.
+
+    Parameters
+    ----------
+    description : ModelDescription
+        Bodies and linear elements.
+    guidance : Guidance
+        The wheel–rail tables.
+    wheelsets : tuple of str
+        Wheelset bodies, leading first.
+    load : float
+        Static axle load (N).
+    bumps, dampers : tuple of (name, body a, body b, point (m))
+        Lateral bump stops and lateral series dampers.
+    bump_table : (displacements (m), forces (N))
+        The bump stops' force table.
+    damper : (k_series (N/m), c (N·s/m), v_blow-off (m/s), c_beyond (N·s/m))
+        The lateral dampers' parameters.
+    series, frictions : tuple of (name, body a, body b, point (m), axis, parameters)
+        Series dampers along an axis and friction elements (see above).
+    wall : float
+        Lateral rail stiffness (N/m).
+
+    Returns
+    -------
+    Dynamics
+        The arrays of the kernel.
+    """
     model = assemble(description)
     rolls = [model.dof_index(f"{w}.roll") for w in wheelsets]
     free = [i for i in range(model.ndof) if i not in rolls]
