@@ -30,8 +30,6 @@ TO_DO = [  # modules whose public functions and classes still lack these section
     # their sections would take them past 500 lines: to be split first
     "railride.gui.dome",
     "railride.gui.gateway",
-    # no API page until now (docs/api/multibody.md): sections still to write
-    "railride.multibody.vehicle.layout",
 ]
 METHODS_TO_DO: list[str] = []  # and those whose public methods do
 

@@ -41,21 +41,57 @@ BOGIE_LABELS = ("front bogie", "rear bogie")
 
 
 class Mass(Strict):
+    """A rigid body's inertia.
+
+    Attributes
+    ----------
+    mass, roll_inertia, yaw_inertia : float
+        Mass (kg), moments of inertia about x and z (kg·m²).
+    """
+
     mass: float = Positive  # kg
     roll_inertia: float = Positive  # kg·m²
     yaw_inertia: float = Positive  # kg·m²
 
 
 class Frame(Mass):
+    """A car body or bogie frame: ``Mass`` and its centre of gravity.
+
+    Attributes
+    ----------
+    mass, roll_inertia, yaw_inertia, cg_height : float
+        As ``Mass`` (kg, kg·m²); centre of gravity above rail (m).
+    """
+
     cg_height: float = Positive  # m above rail
 
 
 class Geometry(Strict):
+    """Longitudinal layout.
+
+    Attributes
+    ----------
+    bogie_half_spacing, wheelbase_half : float
+        l_b and l_w (m).
+    """
+
     bogie_half_spacing: float = Positive  # l_b, m
     wheelbase_half: float = Positive  # l_w, m
 
 
 class Primary(Strict):
+    """The primary suspension, per axle box.
+
+    Attributes
+    ----------
+    half_spacing, height : float
+        Lateral half-spacing and height above rail (m).
+    longitudinal_stiffness, lateral_stiffness, vertical_stiffness : float
+        Stiffnesses (N/m).
+    longitudinal_damping, lateral_damping, vertical_damping : float
+        Dampings (N·s/m).
+    """
+
     half_spacing: float = Positive  # m, lateral
     height: float = Positive  # m above rail
     longitudinal_stiffness: float = Positive  # N/m per axle box
@@ -67,6 +103,18 @@ class Primary(Strict):
 
 
 class Secondary(Strict):
+    """The secondary suspension, per side (the anti-roll bar per bogie).
+
+    Attributes
+    ----------
+    half_spacing, height, yaw_damper_half_spacing : float
+        Lateral half-spacings and height above rail (m).
+    longitudinal_stiffness, lateral_stiffness, vertical_stiffness : float
+        Stiffnesses (N/m; vertical 0 where an air spring replaces it).
+    vertical_damping, yaw_damping, bending_stiffness, anti_roll_stiffness : float
+        Dampings (N·s/m; yaw 0: none fitted), yaw bending and anti-roll stiffness (N·m/rad).
+    """
+
     half_spacing: float = Positive  # m, lateral
     height: float = Positive  # m above rail
     longitudinal_stiffness: float = Positive  # N/m per side
@@ -81,7 +129,13 @@ class Secondary(Strict):
 
 class LateralDamper(Strict):
     """One per bogie between bogie frame and car body: F = c·v up to the blow-off velocity,
-    the slope ``blow_off_damping`` beyond, in series with ``series_stiffness``."""
+    the slope ``blow_off_damping`` beyond, in series with ``series_stiffness``.
+
+    Attributes
+    ----------
+    height, damping, series_stiffness, blow_off_velocity, blow_off_damping : float
+        m above rail; N·s/m below the blow-off; N/m; m/s; N·s/m beyond.
+    """
 
     height: float = Positive  # m above rail
     damping: float = Positive  # N·s/m
@@ -92,7 +146,15 @@ class LateralDamper(Strict):
 
 class BumpStop(Strict):
     """Lateral, one per bogie, car body to bogie frame: force (N) against |displacement| (m),
-    zero up to the clearance, linear between the table's points and beyond its last slope."""
+    zero up to the clearance, linear between the table's points and beyond its last slope.
+
+    Attributes
+    ----------
+    height, clearance : float
+        Above rail; free play (m).
+    displacement, force : list of float
+        The table: increasing from the clearance (m), from 0 not decreasing (N).
+    """
 
     height: float = Positive  # m above rail
     clearance: float = Positive  # m
@@ -117,7 +179,15 @@ ATMOSPHERE = 101_325.0  # Pa, standard atmosphere (ISO 2533)
 class AirSpring(Strict):
     """One per secondary side (module docstring): effective area A (m²), its growth per metre
     of compression (m²/m), bellows and reservoir volumes (m³), polytropic index n (1
-    isothermal to 1.4 adiabatic) and the orifice's linear damping (N·s/m)."""
+    isothermal to 1.4 adiabatic) and the orifice's linear damping (N·s/m).
+
+    Attributes
+    ----------
+    effective_area, area_gradient, bellows_volume, reservoir_volume : float
+        A (m²), dA/dz (m²/m, any sign), V_b and V_r (m³).
+    polytropic_index, orifice_damping : float
+        n (1 to 1.4), c (N·s/m).
+    """
 
     effective_area: float = Positive
     area_gradient: float  # m²/m, any sign
@@ -158,7 +228,15 @@ class AirSpring(Strict):
 class Friction(Strict):
     """One per secondary side, bogie frame to car body along ``axis`` ("y" lateral, "z"
     vertical, e.g. friction wedges or side bearers): a stick stiffness in series with a
-    Coulomb slider of the sliding force, regularised as Bouc–Wen hysteresis (kernel)."""
+    Coulomb slider of the sliding force, regularised as Bouc–Wen hysteresis (kernel).
+
+    Attributes
+    ----------
+    axis : str
+        "y" or "z".
+    height, sliding_force, stick_stiffness : float
+        m above rail, N, N/m.
+    """
 
     axis: str = Field(pattern="^[yz]$")
     height: float = Positive  # m above rail
@@ -167,6 +245,23 @@ class Friction(Strict):
 
 
 class Contact(Strict):
+    """The ``[contact]`` section: profiles and the wheel–rail constants.
+
+    Attributes
+    ----------
+    wheel, rail : str
+        Profile names or files (``railride.contact.profiles``).
+    inclination, gauge, flange_back, wheel_radius, y_max : float
+        Rail inclination 1:n (0: none); gauge, flange-back spacing, rolling radius, the
+        table's half range (m).
+    friction, poisson, shear_modulus : float
+        μ, Poisson's ratio, shear modulus (Pa).
+    rail_lateral_stiffness : float
+        Beyond the flange's steepest contact (N/m).
+    spin : bool
+        Kalker's lateral–spin term f23.
+    """
+
     wheel: str = Field(min_length=1)  # profile name or file (railride.contact.profiles)
     rail: str = Field(min_length=1)
     inclination: float = NonNegative  # rail inclination 1:n, 0 = none
@@ -182,6 +277,18 @@ class Contact(Strict):
 
 
 class FullVehicle(Strict):
+    """A vehicle file of layout "full-vehicle" (module docstring).
+
+    Attributes
+    ----------
+    car_body, bogie, wheelset : Frame, Frame, Mass
+        The bodies (one bogie frame and one wheelset stand for all).
+    geometry, primary, secondary, lateral_damper, bump_stop, contact : section
+        The file's sections of those names (the classes above).
+    air_spring, friction : AirSpring or None, Friction or None
+        Optional elements.
+    """
+
     car_body: Frame
     bogie: Frame
     wheelset: Mass
@@ -196,25 +303,69 @@ class FullVehicle(Strict):
 
 
 def bogie_x(p: FullVehicle) -> tuple[float, float]:
-    """Longitudinal positions (m) of the bogie centres, front first."""
+    """Longitudinal positions (m) of the bogie centres, front first.
+
+    Parameters
+    ----------
+    p : FullVehicle
+        The vehicle.
+
+    Returns
+    -------
+    tuple of float
+        (l_b, −l_b) (m).
+    """
     lb = p.geometry.bogie_half_spacing
     return (lb, -lb)
 
 
 def wheelset_x(p: FullVehicle) -> tuple[float, ...]:
-    """Longitudinal positions (m) of the wheelsets, leading first."""
+    """Longitudinal positions (m) of the wheelsets, leading first.
+
+    Parameters
+    ----------
+    p : FullVehicle
+        The vehicle.
+
+    Returns
+    -------
+    tuple of float, shape (4,)
+        x_b ± l_w (m).
+    """
     lw = p.geometry.wheelbase_half
     return tuple(xb + s * lw for xb in bogie_x(p) for s in (1.0, -1.0))
 
 
 def axle_load(p: FullVehicle) -> float:
-    """Static vertical load of one wheelset on the rails (N)."""
+    """Static vertical load of one wheelset on the rails (N).
+
+    Parameters
+    ----------
+    p : FullVehicle
+        The vehicle.
+
+    Returns
+    -------
+    float
+        A quarter of the vehicle's weight (N).
+    """
     total = p.car_body.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass
     return total * GRAVITY / 4.0
 
 
 def secondary_load(p: FullVehicle) -> float:
-    """Static load of one secondary side (N): a quarter of the car body's weight."""
+    """Static load of one secondary side (N): a quarter of the car body's weight.
+
+    Parameters
+    ----------
+    p : FullVehicle
+        The vehicle.
+
+    Returns
+    -------
+    float
+        N.
+    """
     return p.car_body.mass * GRAVITY / 4
 
 
@@ -234,7 +385,25 @@ def _check_vertical(p: FullVehicle, source: str) -> None:
 
 def build(p: FullVehicle, name: str, source: str) -> ModelDescription:
     """Bodies and linear elements of the full vehicle (InputError naming the key if an air
-    spring and a vertical spring are both or neither given)."""
+    spring and a vertical spring are both or neither given).
+
+    Parameters
+    ----------
+    p : FullVehicle
+        The vehicle.
+    name, source : str
+        Its name and file (errors name it).
+
+    Returns
+    -------
+    ModelDescription
+        The bodies and linear elements.
+
+    Raises
+    ------
+    InputError
+        Both or neither of an air spring and a vertical spring.
+    """
     _check_vertical(p, source)
     cb, bg, ws = p.car_body, p.bogie, p.wheelset
     r0 = p.contact.wheel_radius
