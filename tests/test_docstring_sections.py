@@ -30,8 +30,8 @@ def modules(package: str) -> list[str]:
     root = importlib.import_module(f"railride.{package}")
     if not hasattr(root, "__path__"):
         return [root.__name__]
-    return [root.__name__] + [
-        f"{root.__name__}.{info.name}" for info in pkgutil.iter_modules(root.__path__)
+    return [root.__name__] + [  # sub-packages too (railride.multibody.vehicle, ...)
+        info.name for info in pkgutil.walk_packages(root.__path__, f"{root.__name__}.")
     ]
 
 
