@@ -35,6 +35,8 @@ SETTINGS = Settings(
 )
 TOKEN = "a-test-token-of-32-characters-xx"
 
+ECHOED = re.compile(r"unknown line .*?: not")  # the echoed value of a refusal
+
 
 def _get(port: int, path: str = "/", headers: dict | None = None) -> tuple[int, dict, str]:
     """GET http://127.0.0.1:port/path without following redirects: status, headers, body."""
@@ -203,7 +205,8 @@ def test_scenario_files_only_from_the_allowed_folders(tmp_path):
                 await ws.write_message(json.dumps({"type": "scenario", "line": value, "id": 1}))
                 reply = await _reply(ws, "error")
                 assert reply["field"] == "line"
-                messages.append(reply["message"].replace(repr(value), "VALUE"))
+                # the echoed value (shortened with … when long) is the only part that may differ
+                messages.append(ECHOED.sub("unknown line VALUE: not", reply["message"]))
             assert len(set(messages)) == 1 and "not a shipped one" in messages[0]
             # a file in the scenario's folder passes the check (this gateway then refuses
             # the restart it would need)

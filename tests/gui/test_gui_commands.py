@@ -3,6 +3,8 @@ packets they become (SI units on the wire)."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from railride.gui.commands import (
@@ -17,6 +19,7 @@ from railride.gui.commands import (
 )
 from railride.realtime.protocol import Action, OperatorCommand, RunState, Set, decode, encode
 
+ECHOED = re.compile(r"unknown line .*?: not")  # the echoed value of a refusal
 SETTINGS = Settings(
     line="jungang", vehicle="ttx", strategy="precedence", motion=True, compensation=0.65
 )
@@ -135,7 +138,8 @@ def test_files_outside_the_allowed_folders_are_refused_alike(tmp_path):
     ):
         with pytest.raises(CommandError) as error:
             apply_scenario(SETTINGS, {"line": value}, (allowed,))
-        messages.append(str(error.value).replace(repr(value), "VALUE"))
+        # the echoed value (shortened with … when long) is the only part that may differ
+        messages.append(ECHOED.sub("unknown line VALUE: not", str(error.value)))
     assert len(set(messages)) == 1 and "allowed folders" in messages[0]
     with pytest.raises(CommandError, match="none: --allow-dir"):
         apply_scenario(SETTINGS, {"vehicle": "/etc/passwd"}, ())

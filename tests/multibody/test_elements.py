@@ -178,12 +178,12 @@ def test_a_sliding_mass_stops_where_coulomb_says_and_stays():
     assert abs(y[settled_2].mean() - y[settled_1].mean()) < 1e-4 * rest
 
 
-EXAMPLE = Path(__file__).parents[2] / "examples/ttx-air-spring.toml"
+EXAMPLE = Path(__file__).parents[2] / "examples/vehicles/ttx-air-spring.toml"
 
 
 @pytest.mark.slow
 def test_air_spring_car_is_the_spring_car_at_low_frequency():
-    # examples/ttx-air-spring.toml: ttx.toml with its 450 kN/m vertical springs replaced by air
+    # examples/vehicles/ttx-air-spring.toml: ttx.toml with its 450 kN/m vertical springs replaced by air
     # springs whose area + volume stiffness is 450 kN/m: the same K; and an orifice branch
     # (K2 = nA²p_abs(1/V_b − 1/(V_b + V_r))) and a friction element on each secondary side
     air, locked = load(str(EXAMPLE)), load("ttx")
