@@ -42,6 +42,10 @@ def test_sharp_curve_flanges_the_leading_wheelsets(sharp):
     assert np.all(sharp.y_over_q()[[0, 2], 1] < 0.8)  # Nadal's limit for 70°, μ 0.3 is ≈ 1.2
     assert np.all(sharp.unloading()[:, 0] > 0)  # the inner wheels unload
     assert np.all(sharp.sum_y < sharp.prudhomme)
+    # Prud'homme: 10 kN + P/3 with P the static axle load, (car body + 2 bogies)/4 + wheelset
+    axle = ((32000 + 2 * 2615) / 4 + 1813) * G
+    assert sharp.prudhomme == pytest.approx(10e3 + axle / 3, rel=1e-12)
+    assert sharp.q0 == pytest.approx(axle / 2, rel=1e-12)
 
 
 def test_straight_track_leaves_only_the_gauge_spreading_of_the_cone(manchester):

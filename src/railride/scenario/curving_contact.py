@@ -44,7 +44,7 @@ import numpy as np
 
 from railride.errors import InputError
 from railride.model.assembly import GRAVITY, assemble
-from railride.multibody.analysis.curving import wheel_safety
+from railride.multibody.analysis.curving import prudhomme_limit, wheel_safety
 from railride.multibody.dynamics import kernel
 from railride.multibody.dynamics.step import choose_step
 from railride.multibody.dynamics.system import Dynamics, build
@@ -406,7 +406,7 @@ def _records(car, t, states, rates, wheels, kappa, theta, v) -> Records:
                 )
             safety.setdefault(f"sum_y_{w + 1}", []).append(q["sum_y"][w])
             safety.setdefault(f"attack_{w + 1}", []).append(q["angle_of_attack"][w])
-    limits = {"nadal": car.nadal, "prudhomme_N": 10e3 + float(dyn.load[0]) / 3.0}
+    limits = {"nadal": car.nadal, "prudhomme_N": prudhomme_limit(float(dyn.load[0]))}
     return Records(t, outputs, {k: np.array(v_) for k, v_ in safety.items()}, limits)
 
 

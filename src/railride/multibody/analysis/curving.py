@@ -187,6 +187,32 @@ def steady_curving(dynamics: Dynamics, radius: float, cant: float, speed: float)
     )
 
 
+def prudhomme_limit(axle_load: float) -> float:
+    """Prud'homme's limit on a wheelset's lateral force on the track, ΣY ≤ 10 kN + P/3.
+
+    Parameters
+    ----------
+    axle_load : float
+        Static axle load P (N).
+
+    Returns
+    -------
+    float
+        The limit (N).
+
+    References
+    ----------
+    A. Prud'homme, "La résistance de la voie aux efforts transversaux exercés par le
+    matériel roulant", Revue générale des chemins de fer, 1967.
+
+    Examples
+    --------
+    >>> round(prudhomme_limit(140e3))
+    56667
+    """
+    return 10e3 + axle_load / 3.0
+
+
 def wheel_quantities(dynamics: Dynamics, forces: np.ndarray):
     """(Y, Q, ΣY) from the kernel's wheel output (..., nw, 4): Y and Q (..., nw, 2) per
     wheel (left, right) as in the module docstring, with the quasi-static load transfer of
@@ -266,6 +292,6 @@ def wheel_safety(dynamics: Dynamics, x: np.ndarray, forces: np.ndarray, kappa: f
         "q": q,
         "q0": 0.5 * axle,
         "sum_y": sum_y,
-        "prudhomme": 10e3 + axle / 3.0,
+        "prudhomme": prudhomme_limit(axle),
         "angle_of_attack": yaw - kappa * (dynamics.lead_x - dynamics.wx),
     }

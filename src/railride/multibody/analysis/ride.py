@@ -23,7 +23,7 @@ from railride.comfort.report import comfort_report
 from railride.errors import InputError
 from railride.limits import bound
 from railride.model.assembly import assemble
-from railride.multibody.analysis.curving import wheel_quantities
+from railride.multibody.analysis.curving import prudhomme_limit, wheel_quantities
 from railride.multibody.dynamics import kernel
 from railride.multibody.dynamics.step import SAFETY, stability_limit
 from railride.multibody.dynamics.system import Dynamics
@@ -297,7 +297,7 @@ def _summary(ride: Ride, path: Path) -> dict:
             "wheels": wheels,
             "wheelsets": wheelsets,
             "static_wheel_load_kN": q0 / 1e3,
-            "prudhomme_limit_kN": (10e3 + 2 * q0 / 3) / 1e3,
+            "prudhomme_limit_kN": prudhomme_limit(float(d.load[0])) / 1e3,
             "sliding_mean_m": SLIDING,
             "conventions": "Y: wheel on rail towards that rail's field side; Q with the "
             "quasi-static load transfer of the lateral force at rail level; unloading "
